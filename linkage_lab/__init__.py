@@ -1,0 +1,48 @@
+"""linkage_lab: dimensional synthesis of four-bar linkages with Fourier descriptors.
+
+After Khan, Ullah & Al-Grafi, "Dimensional synthesis of mechanical linkages using artificial
+neural networks and Fourier descriptors", Mech. Sci. 6, 29-34, 2015.
+"""
+
+from .curves import (
+    PRESETS,
+    as_curve,
+    best_similarity,
+    load_curve_csv,
+    preset_curve,
+    resample_by_arc_length,
+    rms_point_error,
+    shape_distance,
+    smooth_closed_curve,
+    superpose,
+)
+from .descriptors import (
+    fourier_descriptors,
+    fourier_series,
+    reconstruct_curve,
+    turning_number,
+)
+from .errors import CurveError, LinkageError, UnassemblableError
+from .kinematics import (
+    FourBar,
+    PlacedFourBar,
+    coupler_curve,
+    coupler_curves,
+    crank_turns_fully,
+    grashof_type,
+    is_crank_rocker,
+    joint_positions,
+    transmission_angles,
+)
+from .sampling import sample_crank_rockers
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "PRESETS", "as_curve", "best_similarity", "load_curve_csv", "preset_curve",
+    "resample_by_arc_length", "rms_point_error", "shape_distance", "smooth_closed_curve",
+    "superpose", "fourier_descriptors", "fourier_series", "reconstruct_curve", "turning_number",
+    "CurveError", "LinkageError", "UnassemblableError", "FourBar", "PlacedFourBar",
+    "coupler_curve", "coupler_curves", "crank_turns_fully", "grashof_type", "is_crank_rocker",
+    "joint_positions", "transmission_angles", "sample_crank_rockers", "__version__",
+]

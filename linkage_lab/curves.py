@@ -1,0 +1,419 @@
+"""Target curves: reading, smoothing, resampling, presets, superposition and shape distance.
+
+Curves are complex arrays ``x + 1j*y``, closed, the first point not repeated; every function
+also takes an ``(n, 2)`` real array.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy import interpolate, optimize
+
+from .errors import CurveError
+
+__all__ = [
+    "as_curve",
+    "as_curve_batch",
+    "load_curve_csv",
+    "parse_curve_csv",
+    "smooth_closed_curve",
+    "resample_by_arc_length",
+    "is_simple_curve",
+    "rms_radius",
+    "Similarity",
+    "best_similarity",
+    "superpose",
+    "shape_distance",
+    "distances_to_curve",
+    "rms_point_error",
+    "PRESETS",
+    "preset_curve",
+]
+
+
+def as_curve_batch(curves):
+    """Curves as a complex array of shape (N, n) and whether a single curve was given.
+
+    Accepts complex (n,) or (N, n), and real (n, 2) or (N, n, 2). A repeated closing point
+    (last equal to first) is dropped.
+    """
+    arr = np.asarray(curves)
+    if arr.dtype == object:
+        raise CurveError("a curve must be a numeric array, not a ragged list")
+    if np.iscomplexobj(arr):
+        single = arr.ndim == 1
+        z = arr.astype(complex).reshape(1, -1) if single else arr.astype(complex)
+        if z.ndim != 2:
+            raise CurveError(f"complex curves must have shape (n,) or (N, n), got {arr.shape}")
+    else:
+        if arr.ndim < 2 or arr.shape[-1] != 2:
+            raise CurveError(
+                f"real curves must have shape (n, 2) or (N, n, 2) (x, y columns), got {arr.shape}"
+            )
+        if arr.ndim > 3:
+            raise CurveError(f"curves must have shape (n, 2) or (N, n, 2), got {arr.shape}")
+        single = arr.ndim == 2
+        arr = arr.astype(float)
+        z = arr[..., 0] + 1j * arr[..., 1]
+        z = z.reshape(1, -1) if single else z
+    if z.shape[1] > 1 and np.all(z[:, 0] == z[:, -1]):
+        z = z[:, :-1]
+    return z, single
+
+
+def as_curve(points, min_points=4):
+    """One curve as a complex array of shape (n,), checked.
+
+    Raises
+    ------
+    CurveError
+        If it is not one curve, holds NaN or inf, or has fewer than ``min_points`` distinct points.
+
+    Examples
+    --------
+    >>> as_curve([[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]])
+    array([0.+0.j, 1.+0.j, 1.+1.j, 0.+1.j])
+    """
+    z, single = as_curve_batch(points)
+    if not single:
+        raise CurveError(f"expected one curve, got a batch of {z.shape[0]}")
+    z = z[0]
+    bad = ~np.isfinite(z)
+    if bad.any():
+        raise CurveError(f"the curve holds NaN or infinite coordinates at point {int(np.argmax(bad))}")
+    distinct = np.unique(np.round(z, 12)).size
+    if distinct < min_points:
+        raise CurveError(f"the curve has {distinct} distinct points; at least {min_points} are needed")
+    return z
+
+
+def parse_curve_csv(text, source="<text>"):
+    """Parse ``x,y`` lines; ``#`` comments, blank lines and one header line are allowed.
+
+    Raises
+    ------
+    CurveError
+        Naming the line (1-based) that is neither a header nor two numbers.
+    """
+    points = []
+    header_seen = False
+    for number, row in enumerate(csv.reader(io.StringIO(text)), start=1):
+        cells = [c.strip() for c in row]
+        if not cells or not any(cells) or cells[0].startswith("#"):
+            continue
+        try:
+            if len(cells) < 2 or any(c for c in cells[2:]):
+                raise ValueError
+            x, y = float(cells[0]), float(cells[1])
+        except ValueError:
+            if not points and not header_seen and not _looks_numeric(cells[0]):
+                header_seen = True
+                continue
+            raise CurveError(f"{source}, line {number}: expected 'x,y', got {','.join(row)!r}") from None
+        if not (np.isfinite(x) and np.isfinite(y)):
+            raise CurveError(f"{source}, line {number}: coordinates must be finite, got {','.join(row)!r}")
+        points.append((x, y))
+    if not points:
+        raise CurveError(f"{source}: no x,y points found")
+    return as_curve(np.array(points))
+
+
+def _looks_numeric(cell):
+    try:
+        float(cell)
+        return True
+    except ValueError:
+        return False
+
+
+def load_curve_csv(path):
+    """Read a curve from a CSV file of ``x,y`` lines (see :func:`parse_curve_csv`)."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise CurveError(f"cannot read {path}: {exc.strerror}") from None
+    except UnicodeDecodeError:
+        raise CurveError(f"{path} is not a text file") from None
+    return parse_curve_csv(text, source=str(path))
+
+
+def _arc_parameter(z):
+    """Cumulative chord length at each point of a closed polygon, and the perimeter."""
+    seg = np.abs(np.diff(np.append(z, z[0])))
+    return np.concatenate([[0], np.cumsum(seg)]), seg.sum()
+
+
+def resample_by_arc_length(curve, n_points=360, start=0.0):
+    """Resample a closed polygon at ``n_points`` equally spaced arc lengths.
+
+    Parameters
+    ----------
+    curve : complex (n,) or real (n, 2)
+    n_points : int, default 360
+    start : float, default 0.0
+        Where the first sample lies, as a fraction of the perimeter from the first point.
+
+    Returns
+    -------
+    complex ndarray of shape (n_points,)
+    """
+    z = as_curve(curve, min_points=2)
+    s, total = _arc_parameter(z)
+    closed = np.append(z, z[0])
+    target = np.mod((start + np.arange(n_points) / n_points) * total, total)
+    return np.interp(target, s, closed.real) + 1j * np.interp(target, s, closed.imag)
+
+
+def smooth_closed_curve(points, n_points=360, smoothing=0.0):
+    """Make sparse points into a smooth closed curve: a periodic cubic spline.
+
+    The spline is parameterised by chord length and passes through the points when
+    ``smoothing == 0``; a positive ``smoothing`` (scipy's ``s``, relative to the number of
+    points times the squared RMS radius) lets it pass near noisy points instead. The result is
+    resampled by arc length, starting at the first point.
+
+    Parameters
+    ----------
+    points : complex (n,) or real (n, 2), n >= 4 distinct
+    n_points : int, default 360
+    smoothing : float, default 0.0
+
+    Returns
+    -------
+    curve : complex ndarray of shape (n_points,)
+    """
+    z = as_curve(points)
+    keep = np.append(np.abs(np.diff(z)) > 0, np.abs(z[-1] - z[0]) > 0)
+    z = z[keep]
+    s, total = _arc_parameter(z)
+    closed = np.append(z, z[0])
+    scale = rms_radius(z) ** 2 * len(z)
+    tck, _ = interpolate.splprep([closed.real, closed.imag], u=s / total, s=smoothing * scale,
+                                 per=1, k=3, quiet=2)
+    u = np.linspace(0, 1, 20 * n_points, endpoint=False)
+    x, y = interpolate.splev(u, tck)
+    return resample_by_arc_length(x + 1j * y, n_points)
+
+
+def _segments_cross(p1, p2, q1, q2):
+    """Proper crossings between segments p1-p2 and q1-q2 (broadcast)."""
+    def cross(o, a, b):
+        return ((a - o) * np.conj(b - o)).imag
+    d1, d2 = cross(q1, q2, p1), cross(q1, q2, p2)
+    d3, d4 = cross(p1, p2, q1), cross(p1, p2, q2)
+    return (d1 * d2 < 0) & (d3 * d4 < 0)
+
+
+def is_simple_curve(curve):
+    """True if no two non-adjacent sides of the closed polygon cross.
+
+    O(n^2) in memory and time; meant for target curves of a few hundred points.
+    """
+    z = as_curve(curve)
+    a, b = z, np.roll(z, -1)
+    n = len(z)
+    i, j = np.triu_indices(n, k=2)
+    keep = ~((i == 0) & (j == n - 1))  # the first and last sides share V_0
+    i, j = i[keep], j[keep]
+    return not bool(np.any(_segments_cross(a[i], b[i], a[j], b[j])))
+
+
+def rms_radius(curve):
+    """RMS distance of the points from their centroid."""
+    z = np.asarray(curve)
+    return float(np.sqrt(np.mean(np.abs(z - z.mean()) ** 2)))
+
+
+@dataclass(frozen=True)
+class Similarity:
+    """A similarity ``z -> offset + factor * (conj(z) if mirror else z)``.
+
+    ``factor`` is complex: its modulus the scale, its argument the rotation.
+    """
+
+    factor: complex
+    offset: complex
+    mirror: bool
+
+    def __call__(self, z):
+        z = np.asarray(z)
+        return self.offset + self.factor * (np.conj(z) if self.mirror else z)
+
+    @property
+    def scale(self):
+        return abs(self.factor)
+
+    @property
+    def rotation(self):
+        return float(np.angle(self.factor))
+
+
+def _fit(samples, reference):
+    """Least-squares similarity (no mirror) from corresponding samples, and its relative gap."""
+    c0, r0 = samples - samples.mean(), reference - reference.mean()
+    factor = np.vdot(c0, r0) / np.vdot(c0, c0).real
+    gap = np.sum(np.abs(r0 - factor * c0) ** 2) / np.vdot(r0, r0).real
+    return factor, reference.mean() - factor * samples.mean(), float(gap)
+
+
+def best_similarity(curve, reference, mirror=True, n_samples=256):
+    """The similarity that best lays ``curve`` onto ``reference`` (complex Procrustes).
+
+    Both are resampled by arc length to ``n_samples`` points. Over every cyclic shift, both
+    directions and (if ``mirror``) the mirror image, the least-squares similarity is found
+    with one FFT cross-correlation each; the best shift is then refined to a fraction of a
+    sample, so that the answer does not depend on where the samples happen to fall.
+
+    Returns
+    -------
+    similarity : Similarity
+    residual : float
+        RMS gap between corresponding samples, relative to the reference's RMS radius.
+    """
+    z = as_curve(curve)
+    r = resample_by_arc_length(reference, n_samples)
+    r0 = r - r.mean()
+    best = None
+    for flip in (False, True) if mirror else (False,):
+        for variant in ((np.conj(z) if flip else z), (np.conj(z) if flip else z)[::-1]):
+            c0 = resample_by_arc_length(variant, n_samples)
+            c0 = c0 - c0.mean()
+            # corr[k] = sum_j conj(c0[j]) r0[j + k]: r0 shifted by k against c0
+            corr = np.fft.ifft(np.conj(np.fft.fft(c0)) * np.fft.fft(r0))
+            k = int(np.argmax(np.abs(corr)))
+            score = np.abs(corr[k]) ** 2 / (np.vdot(c0, c0).real * np.vdot(r0, r0).real)
+            if best is None or score > best[0]:
+                best = (score, flip, variant, k)
+    _, flip, variant, k = best
+
+    def gap_at(u):
+        return _fit(resample_by_arc_length(variant, n_samples, start=-(k + u) / n_samples), r)[2]
+
+    u = optimize.minimize_scalar(gap_at, bounds=(-1, 1), method="bounded",
+                                 options={"xatol": 1e-5}).x
+    u = u if gap_at(u) < gap_at(0.0) else 0.0
+    factor, offset, gap = _fit(resample_by_arc_length(variant, n_samples, start=-(k + u) / n_samples), r)
+    return Similarity(complex(factor), complex(offset), flip), float(np.sqrt(max(gap, 0.0)))
+
+
+def _wire_moments(z):
+    """Length-weighted centroid and second moments of a closed polygon (as a uniform wire)."""
+    mid = (z + np.roll(z, -1)) / 2
+    w = np.abs(np.roll(z, -1) - z)
+    centroid = np.sum(w * mid) / w.sum()
+    d = mid - centroid
+    # complex second moment: sum w d^2 = (Ixx - Iyy) + 2i Ixy, whose half-angle is the major axis
+    return centroid, np.sum(w * d * d) / w.sum(), w.sum()
+
+
+def superpose(curve, reference, mirror=False):
+    """Lay ``curve`` over ``reference`` the way the paper does (after Buskiewicz et al. 2009).
+
+    Translate so that the centroids coincide, rotate so that the principal axes match, scale
+    so that the lengths (perimeters) match. The axes fix the rotation only up to 180 degrees;
+    the better of the two fits (smaller RMS gap, see :func:`distances_to_curve`) is taken.
+
+    Returns
+    -------
+    complex ndarray
+        The transformed ``curve``.
+    """
+    z = as_curve(curve)
+    ref = as_curve(reference)
+    c_z, m_z, len_z = _wire_moments(np.conj(z) if mirror else z)
+    c_r, m_r, len_r = _wire_moments(ref)
+    base = (np.conj(z) if mirror else z) - c_z
+    rotation = np.exp(0.5j * (np.angle(m_r) - np.angle(m_z)))
+    fits = []
+    for turn in (rotation, -rotation):
+        placed = c_r + turn * base * (len_r / len_z)
+        gap = np.sqrt(np.mean(distances_to_curve(placed, ref) ** 2))
+        fits.append((gap, placed))
+    return min(fits, key=lambda f: f[0])[1]
+
+
+def distances_to_curve(points, curve):
+    """Distance from each point to the closed polygon ``curve`` (exact, point to segment)."""
+    p = np.asarray(points).reshape(-1)
+    if not np.iscomplexobj(p):
+        p = as_curve_batch(points)[0][0]
+    z = np.asarray(curve)
+    a, b = z, np.roll(z, -1)
+    ab = b - a
+    ab2 = np.abs(ab) ** 2
+    out = np.empty(p.shape, dtype=float)
+    for start in range(0, p.size, 512):  # chunks bound memory at 512 x n segments
+        q = p[start:start + 512, None]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            u = np.clip(((q - a) * np.conj(ab)).real / ab2, 0, 1)
+        u = np.where(ab2 > 0, u, 0)
+        out[start:start + 512] = np.min(np.abs(q - (a + u * ab)), axis=1)
+    return out
+
+
+def rms_point_error(points, curve):
+    """RMS distance from the given points to a (dense) closed curve, in the points' units."""
+    return float(np.sqrt(np.mean(distances_to_curve(points, curve) ** 2)))
+
+
+def shape_distance(curve, reference, mirror=True, n_samples=256):
+    """How different two shapes are, 0 for the same shape.
+
+    The RMS gap from ``curve`` to ``reference`` after the best similarity, start point and
+    direction (and mirror image, if ``mirror``), relative to the reference's RMS radius.
+    The similarity comes from :func:`best_similarity`; the gap is then measured from each
+    transformed point to the nearest point of the reference polygon, so sampling offsets
+    along the curve do not count as difference.
+
+    Examples
+    --------
+    >>> t = np.linspace(0, 2 * np.pi, 300, endpoint=False)
+    >>> ellipse = 2 * np.cos(t) + 1j * np.sin(t)
+    >>> float(round(shape_distance(5 + 3j * ellipse[::-1], ellipse), 6))
+    0.0
+    """
+    z = as_curve(curve)
+    ref = as_curve(reference)
+    similarity, _ = best_similarity(z, ref, mirror=mirror, n_samples=n_samples)
+    dense = resample_by_arc_length(z, max(4 * n_samples, len(z)))
+    gap = rms_point_error(similarity(dense), ref)
+    return gap / rms_radius(resample_by_arc_length(ref, n_samples))
+
+
+def _superellipse(t, n=4.0):
+    c, s = np.cos(t), np.sin(t)
+    return np.sign(c) * np.abs(c) ** (2 / n) + 1j * np.sign(s) * np.abs(s) ** (2 / n)
+
+
+#: Named shapes for teaching: functions of the angle t in [0, 2 pi).
+PRESETS = {
+    "ellipse": lambda t: 2 * np.cos(t) + 1j * np.sin(t),
+    "d-shape": lambda t: np.where(np.cos(t) > 0, 1.2 * np.cos(t), 0.15 * np.cos(t)) + 1j * np.sin(t),
+    "bean": lambda t: (1 + 0.3 * np.cos(2 * t)) * np.cos(t) + 1j * (0.6 * np.sin(t) - 0.25 * np.cos(2 * t)),
+    "teardrop": lambda t: np.cos(t) + 1j * np.sin(t) * np.sin(t / 2) ** 1.5,
+    "rounded-triangle": lambda t: np.exp(1j * t) + 0.15 * np.exp(-2j * t),
+    "rounded-square": lambda t: _superellipse(t, 4.0),
+    "kidney": lambda t: (1 + 0.2 * np.cos(t)) * (np.cos(t) + 0.8j * np.sin(t)) - 0.35 * np.cos(2 * t) ** 2,
+}
+
+
+def preset_curve(name, n_points=360):
+    """A named teaching shape (see ``PRESETS``), resampled by arc length.
+
+    Raises
+    ------
+    CurveError
+        For an unknown name, listing the known ones.
+    """
+    try:
+        shape = PRESETS[name]
+    except KeyError:
+        raise CurveError(f"unknown preset {name!r}; choose one of {sorted(PRESETS)}") from None
+    t = np.linspace(0, 2 * np.pi, 8 * n_points, endpoint=False)
+    return resample_by_arc_length(shape(t), n_points)

@@ -1,0 +1,584 @@
+"""Four-bar kinematics: the paper's Eqs 3-8, Grashof's condition and the placed four-bar.
+
+The paper (Khan et al. 2015, section 2.2) works in a normalised frame: the crank's ground
+pivot O2 at the origin, the rocker's O4 at ``r1`` on the real axis, the crank of length
+``r2 = 1``. Vectors are complex numbers:
+
+* Eq 3  ``r7 = r2 - r1``                       (from O4 to the crank pin A)
+* Eq 4  ``psi = arccos((r4**2 + |r7|**2 - r3**2) / (2 r4 |r7|))``
+* Eq 5  ``arg(r4) = arg(r7) - psi``            (branch -1; branch +1 takes ``+ psi``)
+* Eq 6  ``r3 = r4 - r7``                       (the coupler, from A to B)
+* Eq 7  ``arg(r5) = arg(r3) + theta_c``
+* Eq 8  ``rP = r2 + r5``                       (the tracer point P)
+
+:class:`PlacedFourBar` is the same linkage in a user's units and frame (see DESIGN.md).
+Every function here is vectorised over linkages and crank angles at once.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import LinkageError, UnassemblableError
+
+__all__ = [
+    "FourBar",
+    "PlacedFourBar",
+    "GrashofType",
+    "JointPositions",
+    "crank_angles",
+    "coupler_points",
+    "coupler_curve",
+    "coupler_curves",
+    "joint_positions",
+    "crank_turns_fully",
+    "unassemblable_ranges",
+    "transmission_angles",
+    "transmission_angle_range",
+    "grashof_type",
+    "is_crank_rocker",
+]
+
+PARAMETER_NAMES = ("r1", "r3", "r4", "r5", "theta_c")
+LINK_NAMES = ("r1 (ground)", "r2 (crank)", "r3 (coupler)", "r4 (rocker)")
+
+
+def _check_length(name, value):
+    """Return ``value`` as a float, or raise LinkageError if it is not positive and finite."""
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise LinkageError(f"{name} must be a number, got {value!r}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise LinkageError(f"{name} must be positive and finite, got {value!r}")
+    return value
+
+
+def _check_branch(branch):
+    if branch not in (-1, 1):
+        raise LinkageError(f"branch must be -1 (the paper's Eq. 5) or +1, got {branch!r}")
+    return int(branch)
+
+
+@dataclass(frozen=True)
+class FourBar:
+    """A four-bar in the paper's normalised frame: O2 = 0, O4 = r1, crank length r2.
+
+    Parameters
+    ----------
+    r1, r3, r4 : float
+        Ground, coupler and rocker lengths (positive, finite).
+    r5 : float
+        Distance from the crank pin A to the tracer point P.
+    theta_c : float
+        Angle of AP measured from the direction A->B, in radians.
+    r2 : float, default 1.0
+        Crank length; the paper fixes it at 1.
+    branch : {-1, 1}, default -1
+        Assembly: -1 is the paper's Eq. 5, ``arg(r4) = arg(r7) - psi``.
+
+    Examples
+    --------
+    >>> fb = FourBar(2.9587, 3.4723, 3.5771, 3.3454, 3.3771)
+    >>> fb.params.round(4).tolist()
+    [2.9587, 3.4723, 3.5771, 3.3454, 3.3771]
+    >>> grashof_type(fb).name
+    'crank-rocker'
+    """
+
+    r1: float
+    r3: float
+    r4: float
+    r5: float
+    theta_c: float
+    r2: float = 1.0
+    branch: int = -1
+
+    def __post_init__(self):
+        for name in ("r1", "r2", "r3", "r4", "r5"):
+            object.__setattr__(self, name, _check_length(name, getattr(self, name)))
+        theta_c = float(self.theta_c)
+        if not math.isfinite(theta_c):
+            raise LinkageError(f"theta_c must be finite, got {self.theta_c!r}")
+        object.__setattr__(self, "theta_c", theta_c)
+        object.__setattr__(self, "branch", _check_branch(self.branch))
+
+    @property
+    def params(self):
+        """ndarray of shape (5,): the paper's variables ``(r1, r3, r4, r5, theta_c)``."""
+        return np.array([self.r1, self.r3, self.r4, self.r5, self.theta_c])
+
+    @classmethod
+    def from_params(cls, params, branch=-1, r2=1.0):
+        """Build a FourBar from ``(r1, r3, r4, r5, theta_c)``."""
+        params = np.asarray(params, dtype=float).ravel()
+        if params.shape != (5,):
+            raise LinkageError(
+                f"params must hold the five numbers (r1, r3, r4, r5, theta_c), got shape {params.shape}"
+            )
+        return cls(*params.tolist(), r2=r2, branch=branch)
+
+    def mirrored(self):
+        """The mirror image (about the ground line): branch and the sign of theta_c flip."""
+        return FourBar(self.r1, self.r3, self.r4, self.r5, -self.theta_c, r2=self.r2, branch=-self.branch)
+
+    def placed(self, translation=0.0, rotation=0.0, scale=1.0, mirror=False):
+        """This linkage moved into a user's frame: see :meth:`PlacedFourBar.from_fourbar`."""
+        return PlacedFourBar.from_fourbar(self, translation, rotation, scale, mirror)
+
+
+def crank_angles(n_points=360):
+    """ndarray of shape (n_points,): equally spaced crank angles ``2 pi k / n_points``."""
+    n_points = int(n_points)
+    if n_points < 3:
+        raise LinkageError(f"n_points must be at least 3, got {n_points}")
+    return 2 * np.pi * np.arange(n_points) / n_points
+
+
+def _solve(O2, O4, r2, r3, r4, r5, theta_c, branch, angles):
+    """Joint positions A, B, P by Eqs 3-8; NaN where the loop does not close. Broadcasts."""
+    A = O2 + r2 * np.exp(1j * angles)
+    r7 = A - O4
+    d = np.abs(r7)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cos_psi = (r4 * r4 + d * d - r3 * r3) / (2 * r4 * d)
+        # a tolerance of a few ulps keeps exact dead-centre positions (cos = +-1) assembled
+        cos_psi = np.where(np.abs(cos_psi) <= 1 + 1e-12, np.clip(cos_psi, -1.0, 1.0), np.nan)
+        sin_psi = np.sqrt(1 - cos_psi * cos_psi)
+        B = O4 + r4 * (r7 / d) * (cos_psi + 1j * branch * sin_psi)
+        P = A + r5 * ((B - A) / r3) * np.exp(1j * theta_c)
+    return A, B, P
+
+
+def coupler_points(O2, O4, r2, r3, r4, r5, theta_c, branch, angles):
+    """Tracer-point positions of (placed) four-bars at given crank angles.
+
+    All arguments broadcast against each other, so one call can evaluate many linkages
+    at many angles. ``O2`` and ``O4`` are complex; the crank pin is
+    ``A = O2 + r2 exp(i angle)``.
+
+    Returns
+    -------
+    P : complex ndarray
+        NaN where the linkage cannot be assembled.
+    """
+    return _solve(O2, O4, r2, r3, r4, r5, theta_c, branch, angles)[2]
+
+
+@dataclass(frozen=True)
+class JointPositions:
+    """Positions over a cycle, for drawing: complex arrays of shape (n_points,)."""
+
+    crank_angle: np.ndarray
+    O2: complex
+    O4: complex
+    A: np.ndarray
+    B: np.ndarray
+    P: np.ndarray
+
+
+def _placed_numbers(linkage):
+    """(O2, O4, r2, r3, r4, r5, theta_c, branch) of a FourBar or PlacedFourBar."""
+    if isinstance(linkage, PlacedFourBar):
+        return (linkage.O2, linkage.O4, linkage.r2, linkage.r3, linkage.r4, linkage.r5,
+                linkage.theta_c, linkage.branch)
+    if isinstance(linkage, FourBar):
+        return (0j, complex(linkage.r1), linkage.r2, linkage.r3, linkage.r4, linkage.r5,
+                linkage.theta_c, linkage.branch)
+    raise TypeError(f"expected a FourBar or PlacedFourBar, got {type(linkage).__name__}")
+
+
+def joint_positions(linkage, n_points=360, angles=None):
+    """Ground pivots and the moving joints A, B and P over one crank revolution.
+
+    Never raises for an unassemblable linkage: B and P are NaN at those crank angles.
+
+    Parameters
+    ----------
+    linkage : FourBar or PlacedFourBar
+    n_points : int, default 360
+        Number of equally spaced crank angles (ignored when ``angles`` is given).
+    angles : array_like, optional
+        Crank angles in radians.
+
+    Returns
+    -------
+    JointPositions
+    """
+    angles = crank_angles(n_points) if angles is None else np.asarray(angles, dtype=float)
+    O2, O4, *rest = _placed_numbers(linkage)
+    A, B, P = _solve(O2, O4, *rest, angles)
+    return JointPositions(angles, O2, O4, A, B, P)
+
+
+def _ranges_of(mask, angles):
+    """Contiguous runs of True in a cyclic mask, as (first angle, last angle) pairs."""
+    if not mask.any():
+        return []
+    if mask.all():
+        return [(float(angles[0]), float(angles[-1]))]
+    start = int(np.argmin(mask))  # a False element: start scanning just after a gap
+    rolled = np.roll(mask, -start)
+    idx = (np.arange(mask.size) + start) % mask.size
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], rolled.astype(int), [0]))))
+    return [(float(angles[idx[a]]), float(angles[idx[b - 1]])) for a, b in zip(edges[::2], edges[1::2])]
+
+
+def unassemblable_ranges(linkage, n_points=360):
+    """Crank-angle ranges (radians) over which the linkage cannot be assembled.
+
+    Returns
+    -------
+    list of (float, float)
+        ``(first, last)`` sampled crank angle of each failing run; empty if it assembles
+        everywhere.
+    """
+    pos = joint_positions(linkage, n_points)
+    return _ranges_of(np.isnan(pos.P), pos.crank_angle)
+
+
+def _describe_ranges(ranges):
+    return ", ".join(f"{math.degrees(a):.0f} to {math.degrees(b):.0f} deg" for a, b in ranges)
+
+
+def coupler_curve(fourbar, n_points=360):
+    """The coupler curve (path of P) over one full crank turn, by Eqs 3-8.
+
+    Parameters
+    ----------
+    fourbar : FourBar or PlacedFourBar
+    n_points : int, default 360
+        Number of equally spaced crank angles ``2 pi k / n_points``.
+
+    Returns
+    -------
+    curve : complex ndarray of shape (n_points,)
+
+    Raises
+    ------
+    UnassemblableError
+        If the linkage does not close at every crank angle; the message names the ranges.
+
+    Examples
+    --------
+    >>> curve = coupler_curve(FourBar(3, 3, 2.5, 1, 5), n_points=4)
+    >>> curve.shape
+    (4,)
+    """
+    pos = joint_positions(fourbar, n_points)
+    bad = np.isnan(pos.P)
+    if bad.any():
+        raise UnassemblableError(
+            f"the linkage {fourbar} cannot be assembled for crank angles "
+            f"{_describe_ranges(_ranges_of(bad, pos.crank_angle))}; its crank does not turn fully. "
+            "Choose lengths that satisfy Grashof's condition with the crank shortest "
+            "(see grashof_type), or use joint_positions to draw the part that exists."
+        )
+    return pos.P
+
+
+def coupler_curves(params, n_points=360, branch=-1, r2=1.0):
+    """Coupler curves of many normalised four-bars at once.
+
+    Parameters
+    ----------
+    params : array_like of shape (N, 5)
+        Rows ``(r1, r3, r4, r5, theta_c)``.
+    n_points : int, default 360
+    branch : {-1, 1} or array_like of shape (N,), default -1
+    r2 : float, default 1.0
+
+    Returns
+    -------
+    curves : complex ndarray of shape (N, n_points)
+        A row is all NaN when that linkage fails to assemble at any sampled angle or has a
+        non-positive or non-finite length.
+
+    Examples
+    --------
+    >>> curves = coupler_curves([[3, 3, 2.5, 1, 5], [1, 1, 5, 1, 0]], n_points=8)
+    >>> np.isnan(curves).all(axis=1).tolist()
+    [False, True]
+    """
+    params = np.asarray(params, dtype=float)
+    if params.ndim != 2 or params.shape[1] != 5:
+        raise LinkageError(f"params must have shape (N, 5), got {params.shape}")
+    r1, r3, r4, r5, theta_c = (params[:, k:k + 1] for k in range(5))
+    branch = np.asarray(branch).reshape(-1, 1)
+    P = coupler_points(0.0, r1, r2, r3, r4, r5, theta_c, branch, crank_angles(n_points))
+    lengths_ok = np.all(params[:, :4] > 0, axis=1) & np.all(np.isfinite(params), axis=1)
+    bad = np.isnan(P).any(axis=1) | ~lengths_ok
+    P[bad] = np.nan
+    return P
+
+
+def crank_turns_fully(params, r2=1.0):
+    """Whether the crank of each normalised four-bar can make a full turn.
+
+    The distance ``|A - O4|`` sweeps ``[|r1 - r2|, r1 + r2]``; the dyad r3-r4 can span it
+    only if ``|r3 - r4| <= |r1 - r2|`` and ``r1 + r2 <= r3 + r4``.
+
+    Parameters
+    ----------
+    params : array_like of shape (5,) or (N, 5)
+
+    Returns
+    -------
+    bool or ndarray of shape (N,)
+    """
+    p = np.asarray(params, dtype=float)
+    r1, r3, r4 = p[..., 0], p[..., 1], p[..., 2]
+    positive = (r1 > 0) & (r3 > 0) & (r4 > 0)
+    return positive & (np.abs(r3 - r4) <= np.abs(r1 - r2)) & (r1 + r2 <= r3 + r4)
+
+
+def transmission_angles(linkage, n_points=360):
+    """Transmission angle mu (radians, in [0, pi]) between coupler and rocker over a cycle.
+
+    ``cos mu = (r3**2 + r4**2 - |A - O4|**2) / (2 r3 r4)``; NaN where it does not assemble.
+    A good linkage keeps mu within about 40-140 degrees.
+    """
+    pos = joint_positions(linkage, n_points)
+    _, _, _, r3, r4, *_ = _placed_numbers(linkage)
+    d2 = np.abs(pos.A - pos.O4) ** 2
+    cos_mu = (r3 * r3 + r4 * r4 - d2) / (2 * r3 * r4)
+    with np.errstate(invalid="ignore"):
+        mu = np.arccos(np.clip(cos_mu, -1, 1))
+    return np.where(np.isnan(pos.P), np.nan, mu)
+
+
+def transmission_angle_range(fourbar):
+    """(min, max) transmission angle in radians of a linkage whose crank turns fully.
+
+    Exact: the extremes occur where crank and ground are collinear, ``|A - O4| = r1 -+ r2``.
+    """
+    r1, r2, r3, r4 = _link_lengths(fourbar)
+    d = np.array([abs(r1 - r2), r1 + r2])
+    mu = np.arccos(np.clip((r3 * r3 + r4 * r4 - d * d) / (2 * r3 * r4), -1, 1))
+    return float(mu[0]), float(mu[1])
+
+
+@dataclass(frozen=True)
+class GrashofType:
+    """Grashof classification of a four-bar.
+
+    Attributes
+    ----------
+    name : str
+        One of 'crank-rocker', 'rocker-crank', 'double-crank', 'double-rocker',
+        'change-point', 'triple-rocker'.
+    grashof : bool
+        ``s + l <= p + q``.
+    shortest : str
+        Which link is shortest, e.g. 'r2 (crank)'.
+    rotating : tuple of str
+        The links that can turn fully relative to the ground.
+    """
+
+    name: str
+    grashof: bool
+    shortest: str
+    rotating: tuple
+
+    @property
+    def is_crank_rocker(self):
+        return self.name == "crank-rocker"
+
+
+def _link_lengths(linkage):
+    if isinstance(linkage, PlacedFourBar):
+        return [abs(linkage.O4 - linkage.O2), linkage.r2, linkage.r3, linkage.r4]
+    if isinstance(linkage, FourBar):
+        return [linkage.r1, linkage.r2, linkage.r3, linkage.r4]
+    lengths = [float(x) for x in np.asarray(linkage, dtype=float).ravel()]
+    if len(lengths) != 4:
+        raise LinkageError(f"expected the four lengths (r1, r2, r3, r4), got {lengths}")
+    for name, value in zip(("r1", "r2", "r3", "r4"), lengths):
+        _check_length(name, value)
+    return lengths
+
+
+def grashof_type(linkage, rtol=1e-9):
+    """Classify a four-bar by Grashof's condition.
+
+    With s the shortest, l the longest and p, q the other two links, the linkage is
+    *Grashof* when ``s + l < p + q``; then the shortest link turns fully:
+
+    * shortest is the crank r2: **crank-rocker** (the crank turns, the rocker rocks);
+    * shortest is the rocker r4: **rocker-crank** (the rocker link turns fully instead);
+    * shortest is the ground r1: **double-crank** (drag link: crank and rocker both turn);
+    * shortest is the coupler r3: **double-rocker** (Grashof: only the coupler turns fully).
+
+    ``s + l == p + q`` (within ``rtol``) is a **change-point** linkage, which can fold into a
+    line; ``s + l > p + q`` is a non-Grashof **triple-rocker**: no link turns fully.
+
+    Parameters
+    ----------
+    linkage : FourBar, PlacedFourBar or array_like of (r1, r2, r3, r4)
+
+    Returns
+    -------
+    GrashofType
+
+    Examples
+    --------
+    >>> grashof_type([3, 1, 3, 2.5]).name
+    'crank-rocker'
+    >>> grashof_type([1, 3, 3, 2.5]).rotating
+    ('r1 (ground)', 'r2 (crank)', 'r4 (rocker)')
+    >>> grashof_type([2, 2, 2, 2]).name
+    'change-point'
+    """
+    lengths = _link_lengths(linkage)
+    order = np.argsort(lengths, kind="stable")
+    s, p, q, l = (lengths[i] for i in order)
+    shortest = LINK_NAMES[order[0]]
+    excess = (s + l) - (p + q)
+    if abs(excess) <= rtol * (p + q):
+        return GrashofType("change-point", True, shortest, ())
+    if excess > 0:
+        return GrashofType("triple-rocker", False, shortest, ())
+    name, rotating = {
+        0: ("double-crank", (LINK_NAMES[0], LINK_NAMES[1], LINK_NAMES[3])),
+        1: ("crank-rocker", (LINK_NAMES[1],)),
+        2: ("double-rocker", (LINK_NAMES[2],)),
+        3: ("rocker-crank", (LINK_NAMES[3],)),
+    }[int(order[0])]
+    return GrashofType(name, True, shortest, rotating)
+
+
+def is_crank_rocker(linkage):
+    """True if the crank r2 is the shortest link of a Grashof linkage (and so turns fully)."""
+    return grashof_type(linkage).is_crank_rocker
+
+
+@dataclass(frozen=True)
+class PlacedFourBar:
+    """A four-bar in the user's units and frame (DESIGN.md's placed form).
+
+    For every crank angle t: ``A = O2 + r2 exp(i t)``; B is on circle(A, r3) and
+    circle(O4, r4) with ``arg(B - O4) = arg(A - O4) + branch * psi``; and
+    ``P = A + r5 exp(i (arg(B - A) + theta_c))``.
+
+    Parameters
+    ----------
+    O2, O4 : complex
+        Ground pivots of the crank and the rocker.
+    r2, r3, r4, r5 : float
+    theta_c : float
+    branch : {-1, 1}
+
+    Examples
+    --------
+    >>> placed = FourBar(3, 3, 2.5, 1, 5).placed(translation=10 + 5j, rotation=0.5, scale=2.0)
+    >>> PlacedFourBar.from_dict(placed.to_dict()) == placed
+    True
+    """
+
+    O2: complex
+    O4: complex
+    r2: float
+    r3: float
+    r4: float
+    r5: float
+    theta_c: float
+    branch: int = -1
+
+    def __post_init__(self):
+        for name in ("O2", "O4"):
+            value = complex(getattr(self, name))
+            if not (math.isfinite(value.real) and math.isfinite(value.imag)):
+                raise LinkageError(f"{name} must be finite, got {value!r}")
+            object.__setattr__(self, name, value)
+        for name in ("r2", "r3", "r4", "r5"):
+            object.__setattr__(self, name, _check_length(name, getattr(self, name)))
+        if self.O2 == self.O4:
+            raise LinkageError(f"the ground pivots O2 and O4 coincide at {self.O2}; the ground link must have length > 0")
+        theta_c = float(self.theta_c)
+        if not math.isfinite(theta_c):
+            raise LinkageError(f"theta_c must be finite, got {self.theta_c!r}")
+        object.__setattr__(self, "theta_c", theta_c)
+        object.__setattr__(self, "branch", _check_branch(self.branch))
+
+    @classmethod
+    def from_fourbar(cls, fourbar, translation=0.0, rotation=0.0, scale=1.0, mirror=False):
+        """Apply a similarity to a normalised four-bar.
+
+        The map is ``z -> translation + scale * exp(i rotation) * (conj(z) if mirror else z)``:
+        mirror first (about the real axis), then scale, rotate and translate.
+        """
+        scale = _check_length("scale", scale)
+        turn = scale * np.exp(1j * float(rotation))
+        source = fourbar.mirrored() if mirror else fourbar
+        return cls(
+            O2=complex(translation),
+            O4=complex(translation) + turn * fourbar.r1,
+            r2=scale * fourbar.r2,
+            r3=scale * fourbar.r3,
+            r4=scale * fourbar.r4,
+            r5=scale * fourbar.r5,
+            theta_c=source.theta_c,
+            branch=source.branch,
+        )
+
+    @property
+    def ground_length(self):
+        """|O4 - O2|."""
+        return abs(self.O4 - self.O2)
+
+    @property
+    def ground_angle(self):
+        """arg(O4 - O2) in radians."""
+        return float(np.angle(self.O4 - self.O2))
+
+    def to_fourbar(self):
+        """The normalised four-bar (O2 = 0, O4 = r1, r2 = 1) of the same shape.
+
+        A placed four-bar is never mirrored with respect to its own normal form, so the
+        similarity back is ``translation=O2, rotation=ground_angle, scale=r2``.
+        """
+        s = self.r2
+        return FourBar(self.ground_length / s, self.r3 / s, self.r4 / s, self.r5 / s,
+                       self.theta_c, r2=1.0, branch=self.branch)
+
+    def coupler_curve(self, n_points=360, angles=None):
+        """Coupler curve in the user's frame; raises UnassemblableError like :func:`coupler_curve`.
+
+        ``angles`` are absolute crank angles (of A - O2 from the x axis); by default
+        ``n_points`` equally spaced ones.
+        """
+        if angles is None:
+            return coupler_curve(self, n_points)
+        P = coupler_points(self.O2, self.O4, self.r2, self.r3, self.r4, self.r5, self.theta_c,
+                           self.branch, np.asarray(angles, dtype=float))
+        if np.isnan(P).any():
+            raise UnassemblableError(f"the linkage {self} cannot be assembled at some of the given crank angles")
+        return P
+
+    def to_dict(self):
+        """The JSON-ready dict of DESIGN.md: O2 and O4 as [x, y] lists, lengths, theta_c, branch."""
+        return {
+            "O2": [self.O2.real, self.O2.imag],
+            "O4": [self.O4.real, self.O4.imag],
+            "r2": self.r2,
+            "r3": self.r3,
+            "r4": self.r4,
+            "r5": self.r5,
+            "theta_c": self.theta_c,
+            "branch": self.branch,
+        }
+
+    @classmethod
+    def from_dict(cls, d):
+        """Inverse of :meth:`to_dict`; raises LinkageError naming a missing or bad key."""
+        try:
+            O2 = complex(*map(float, d["O2"]))
+            O4 = complex(*map(float, d["O4"]))
+            return cls(O2, O4, d["r2"], d["r3"], d["r4"], d["r5"], d["theta_c"], d.get("branch", -1))
+        except KeyError as exc:
+            raise LinkageError(f"a placed four-bar needs the key {exc.args[0]!r}") from None
+        except TypeError as exc:
+            raise LinkageError(f"bad placed four-bar {d!r}: {exc}") from None
