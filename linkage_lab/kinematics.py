@@ -138,22 +138,27 @@ def crank_angles(n_points=360):
     return 2 * np.pi * np.arange(n_points) / n_points
 
 
-def _solve(O2, O4, r2, r3, r4, r5, theta_c, branch, angles):
-    """Joint positions A, B, P by Eqs 3-8; NaN where the loop does not close. Broadcasts."""
+def _solve(O2, O4, r2, r3, r4, r5, theta_c, branch, angles, clip=False):
+    """Joint positions A, B, P by Eqs 3-8; NaN where the loop does not close. Broadcasts.
+
+    With ``clip``, cos(psi) is clipped into [-1, 1] instead: B then lies on the line O4-A
+    where the loop cannot close, which keeps a least-squares search finite (never a result).
+    """
     A = O2 + r2 * np.exp(1j * angles)
     r7 = A - O4
     d = np.abs(r7)
     with np.errstate(divide="ignore", invalid="ignore"):
         cos_psi = (r4 * r4 + d * d - r3 * r3) / (2 * r4 * d)
         # a tolerance of a few ulps keeps exact dead-centre positions (cos = +-1) assembled
-        cos_psi = np.where(np.abs(cos_psi) <= 1 + 1e-12, np.clip(cos_psi, -1.0, 1.0), np.nan)
+        limit = np.inf if clip else 1 + 1e-12
+        cos_psi = np.where(np.abs(cos_psi) <= limit, np.clip(cos_psi, -1.0, 1.0), np.nan)
         sin_psi = np.sqrt(1 - cos_psi * cos_psi)
         B = O4 + r4 * (r7 / d) * (cos_psi + 1j * branch * sin_psi)
         P = A + r5 * ((B - A) / r3) * np.exp(1j * theta_c)
     return A, B, P
 
 
-def coupler_points(O2, O4, r2, r3, r4, r5, theta_c, branch, angles):
+def coupler_points(O2, O4, r2, r3, r4, r5, theta_c, branch, angles, clip=False):
     """Tracer-point positions of (placed) four-bars at given crank angles.
 
     All arguments broadcast against each other, so one call can evaluate many linkages
@@ -163,9 +168,9 @@ def coupler_points(O2, O4, r2, r3, r4, r5, theta_c, branch, angles):
     Returns
     -------
     P : complex ndarray
-        NaN where the linkage cannot be assembled.
+        NaN where the linkage cannot be assembled (unless ``clip``, see ``_solve``).
     """
-    return _solve(O2, O4, r2, r3, r4, r5, theta_c, branch, angles)[2]
+    return _solve(O2, O4, r2, r3, r4, r5, theta_c, branch, angles, clip)[2]
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,217 @@
+"""Training sets and atlases: random crank-rockers, their coupler curves and descriptors.
+
+Built once, cached on disk (keyed by the arguments and the package version, written
+atomically; a corrupt file is rebuilt with a warning), so that a notebook never depends on
+another having run.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tempfile
+import warnings
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .descriptors import fourier_descriptors
+from .kinematics import coupler_curves
+from .sampling import PAPER_RANGES, sample_crank_rockers
+
+__all__ = [
+    "Dataset",
+    "ATLAS_RANGES",
+    "cache_dir",
+    "linkage_descriptors",
+    "build_dataset",
+    "build_atlas",
+]
+
+#: Ranges of the retrieval atlas, wider than the paper's Eq. 2 so that slender and
+#: far-reaching linkages (like example 3's r3 = 13.8) have neighbours: link lengths
+#: 1-8 crank lengths, the tracer point 0.25-8 crank lengths from A, any theta_c.
+ATLAS_RANGES = {"length_range": (1.0, 8.0), "r5_range": (0.25, 8.0), "theta_c_range": (0.0, 2 * np.pi)}
+
+
+def cache_dir():
+    """Where datasets and trained networks are cached: ``$LINKAGE_LAB_CACHE`` or ``~/.cache/linkage_lab``."""
+    root = os.environ.get("LINKAGE_LAB_CACHE") or Path.home() / ".cache" / "linkage_lab"
+    path = Path(root)
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+def linkage_descriptors(params, m=11, n_points=360, branch=-1, n_jobs=2, chunk_size=1250):
+    """Coupler curves and their descriptors for many linkages, in row chunks on ``n_jobs`` threads.
+
+    numpy releases the GIL inside its loops, so two threads use both cores of a small machine.
+
+    Parameters
+    ----------
+    params : array_like of shape (N, 5)
+    m, n_points, branch : see :func:`fourier_descriptors` and :func:`coupler_curves`
+    n_jobs : int, default 2
+    chunk_size : int, default 1250
+
+    Returns
+    -------
+    descriptors : ndarray of shape (N, 2m)
+        NaN rows for linkages that do not assemble or whose curve is not simple.
+    mask : ndarray of shape (N,)
+    """
+    params = np.asarray(params, dtype=float)
+
+    def one_chunk(start):
+        block = params[start:start + chunk_size]
+        return fourier_descriptors(coupler_curves(block, n_points, branch), m, return_mask=True)
+
+    starts = range(0, len(params), chunk_size)
+    if n_jobs <= 1 or len(params) <= chunk_size:
+        parts = [one_chunk(s) for s in starts]
+    else:
+        with ThreadPoolExecutor(n_jobs) as pool:
+            parts = list(pool.map(one_chunk, starts))
+    if not parts:
+        return np.empty((0, 2 * m)), np.empty(0, dtype=bool)
+    return np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts])
+
+
+@dataclass
+class Dataset:
+    """Descriptors ``X`` (N, 2m) and dimensions ``Y`` (N, 5) of simple coupler curves.
+
+    Unpacks as ``X, Y = dataset``.
+
+    Attributes
+    ----------
+    n_sampled : int
+        Linkages drawn.
+    n_excluded : int
+        Of those, how many traced a curve that is not simple (figure-eights, loops) and were left out.
+    settings : dict
+        The arguments it was built with.
+    """
+
+    X: np.ndarray
+    Y: np.ndarray
+    n_sampled: int
+    n_excluded: int
+    settings: dict = field(default_factory=dict)
+
+    def __iter__(self):
+        return iter((self.X, self.Y))
+
+    def __len__(self):
+        return len(self.X)
+
+
+def _cache_path(kind, settings):
+    from . import __version__
+
+    key = json.dumps({"kind": kind, "version": __version__, **settings}, sort_keys=True)
+    digest = hashlib.sha256(key.encode()).hexdigest()[:16]
+    return cache_dir() / f"{kind}-{digest}.npz"
+
+
+def _save_atomic(path, **arrays):
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            np.savez(fh, **arrays)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def _load(path):
+    """The cached arrays, or None if absent; a corrupt file is removed with a warning."""
+    if not path.exists():
+        return None
+    try:
+        with np.load(path) as data:
+            return {k: data[k] for k in data.files}
+    except Exception as exc:  # any unreadable file: rebuild rather than fail
+        warnings.warn(f"the cache file {path} is corrupt ({exc}); rebuilding it", RuntimeWarning, stacklevel=3)
+        path.unlink(missing_ok=True)
+        return None
+
+
+def _progress(total, enabled):
+    from tqdm.auto import tqdm
+
+    return tqdm(total=total, unit="linkage", disable=not enabled, leave=False)
+
+
+def _build(kind, n, m, n_points, seed, ranges, cache, progress, chunk_size):
+    settings = {"n": int(n), "m": int(m), "n_points": int(n_points), "seed": seed, **ranges}
+    path = _cache_path(kind, settings)
+    cached = _load(path) if cache else None
+    if cached is not None:
+        return Dataset(cached["X"], cached["Y"], int(cached["n_sampled"]), int(cached["n_excluded"]), settings)
+    rng = np.random.default_rng(seed)
+    xs, ys = [], []
+    show = progress if progress is not None else n > 50_000
+    with _progress(n, show) as bar:
+        for start in range(0, n, chunk_size):
+            params = sample_crank_rockers(min(chunk_size, n - start), seed=rng, **ranges)
+            X, mask = linkage_descriptors(params, m=m, n_points=n_points)
+            xs.append(X[mask])
+            ys.append(params[mask])
+            bar.update(len(params))
+    X = np.concatenate(xs) if xs else np.empty((0, 2 * m))
+    Y = np.concatenate(ys) if ys else np.empty((0, 5))
+    dataset = Dataset(X, Y, int(n), int(n - len(X)), settings)
+    if cache:
+        _save_atomic(path, X=X, Y=Y, n_sampled=dataset.n_sampled, n_excluded=dataset.n_excluded)
+    return dataset
+
+
+def build_dataset(n=5000, m=11, n_points=360, seed=0, cache=True, progress=None):
+    """The paper's training set: ``n`` crank-rockers of section 2.1 and their descriptors.
+
+    Linkages whose coupler curve is not simple (turning number not +-1) are excluded and
+    counted in ``n_excluded``; so ``len(dataset) <= n``.
+
+    Parameters
+    ----------
+    n : int, default 5000
+    m : int, default 11
+    n_points : int, default 360
+    seed : int, default 0
+    cache : bool, default True
+        Read and write the on-disk cache (see :func:`cache_dir`).
+    progress : bool, optional
+        Show a progress bar (default: only for n > 50,000).
+
+    Returns
+    -------
+    Dataset
+        ``X`` of shape (N, 2m) and ``Y`` of shape (N, 5), ``X, Y = dataset``.
+
+    Examples
+    --------
+    >>> X, Y = build_dataset(200, seed=1, cache=False)
+    >>> X.shape[1], Y.shape[1]
+    (22, 5)
+    """
+    return _build("dataset", n, m, n_points, seed, PAPER_RANGES, cache, progress, chunk_size=10_000)
+
+
+def build_atlas(n=200_000, m=11, n_points=360, seed=12345, ranges=None, cache=True, progress=None,
+                chunk_size=20_000):
+    """A large atlas of crank-rockers for retrieval, over :data:`ATLAS_RANGES` by default.
+
+    Built in chunks of ``chunk_size`` linkages, so memory stays bounded (about 25 MB per
+    10,000 linkages of 360 points while a chunk is processed) whatever ``n`` is.
+
+    Returns
+    -------
+    Dataset
+    """
+    ranges = dict(ATLAS_RANGES if ranges is None else ranges)
+    return _build("atlas", n, m, n_points, seed, ranges, cache, progress, chunk_size)
