@@ -18,6 +18,7 @@ Every function here is vectorised over linkages and crank angles at once.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -55,6 +56,28 @@ def _check_length(name, value):
     if not (math.isfinite(value) and value > 0):
         raise LinkageError(f"{name} must be positive and finite, got {value!r}")
     return value
+
+
+def _check_angle(name, value):
+    """Return ``value`` as a float, or raise LinkageError if it is not a finite number."""
+    try:
+        angle = float(value)
+    except (TypeError, ValueError):
+        raise LinkageError(f"{name} must be a number (radians), got {value!r}") from None
+    if not math.isfinite(angle):
+        raise LinkageError(f"{name} must be finite, got {value!r}")
+    return angle
+
+
+def _check_point(name, value):
+    """Return ``value`` as a finite complex number, or raise LinkageError naming it."""
+    try:
+        point = complex(value)
+    except (TypeError, ValueError):
+        raise LinkageError(f"{name} must be a point (a complex number), got {value!r}") from None
+    if not (math.isfinite(point.real) and math.isfinite(point.imag)):
+        raise LinkageError(f"{name} must be finite, got {point!r}")
+    return point
 
 
 def _check_branch(branch):
@@ -100,10 +123,7 @@ class FourBar:
     def __post_init__(self):
         for name in ("r1", "r2", "r3", "r4", "r5"):
             object.__setattr__(self, name, _check_length(name, getattr(self, name)))
-        theta_c = float(self.theta_c)
-        if not math.isfinite(theta_c):
-            raise LinkageError(f"theta_c must be finite, got {self.theta_c!r}")
-        object.__setattr__(self, "theta_c", theta_c)
+        object.__setattr__(self, "theta_c", _check_angle("theta_c", self.theta_c))
         object.__setattr__(self, "branch", _check_branch(self.branch))
 
     @property
@@ -311,8 +331,15 @@ def coupler_curves(params, n_points=360, branch=-1, r2=1.0):
     params = np.asarray(params, dtype=float)
     if params.ndim != 2 or params.shape[1] != 5:
         raise LinkageError(f"params must have shape (N, 5), got {params.shape}")
+    r2 = _check_length("r2", r2)
     r1, r3, r4, r5, theta_c = (params[:, k:k + 1] for k in range(5))
-    branch = np.asarray(branch).reshape(-1, 1)
+    branch = np.asarray(branch)
+    if branch.ndim > 1 or (branch.ndim == 1 and branch.size != len(params)):
+        raise LinkageError(f"branch must be -1, +1 or one of them per row ({len(params)} values), "
+                           f"got shape {branch.shape}")
+    if not np.isin(branch, (-1, 1)).all():
+        raise LinkageError(f"branch must be -1 (the paper's Eq. 5) or +1, got {branch!r}")
+    branch = branch.reshape(-1, 1)
     P = coupler_points(0.0, r1, r2, r3, r4, r5, theta_c, branch, crank_angles(n_points))
     lengths_ok = np.all(params[:, :4] > 0, axis=1) & np.all(np.isfinite(params), axis=1)
     bad = np.isnan(P).any(axis=1) | ~lengths_ok
@@ -359,8 +386,19 @@ def transmission_angle_range(fourbar):
     """(min, max) transmission angle in radians of a linkage whose crank turns fully.
 
     Exact: the extremes occur where crank and ground are collinear, ``|A - O4| = r1 -+ r2``.
+
+    Raises
+    ------
+    UnassemblableError
+        If the crank cannot turn fully (those positions do not exist).
     """
     r1, r2, r3, r4 = _link_lengths(fourbar)
+    if not (abs(r3 - r4) <= abs(r1 - r2) and r1 + r2 <= r3 + r4):
+        raise UnassemblableError(
+            f"the crank of the linkage with lengths r1={r1:g}, r2={r2:g}, r3={r3:g}, r4={r4:g} does not "
+            "turn fully, so the transmission angle has no range over a full turn; "
+            "use transmission_angles for the positions that exist."
+        )
     d = np.array([abs(r1 - r2), r1 + r2])
     mu = np.arccos(np.clip((r3 * r3 + r4 * r4 - d * d) / (2 * r3 * r4), -1, 1))
     return float(mu[0]), float(mu[1])
@@ -414,7 +452,8 @@ def grashof_type(linkage, rtol=1e-9):
 
     * shortest is the crank r2: **crank-rocker** (the crank turns, the rocker rocks);
     * shortest is the rocker r4: **rocker-crank** (the rocker link turns fully instead);
-    * shortest is the ground r1: **double-crank** (drag link: crank and rocker both turn);
+    * shortest is the ground r1: **double-crank** (drag link: crank, coupler and rocker all
+      turn fully relative to the ground);
     * shortest is the coupler r3: **double-rocker** (Grashof: only the coupler turns fully).
 
     ``s + l == p + q`` (within ``rtol``) is a **change-point** linkage, which can fold into a
@@ -433,7 +472,7 @@ def grashof_type(linkage, rtol=1e-9):
     >>> grashof_type([3, 1, 3, 2.5]).name
     'crank-rocker'
     >>> grashof_type([1, 3, 3, 2.5]).rotating
-    ('r1 (ground)', 'r2 (crank)', 'r4 (rocker)')
+    ('r2 (crank)', 'r3 (coupler)', 'r4 (rocker)')
     >>> grashof_type([2, 2, 2, 2]).name
     'change-point'
     """
@@ -447,7 +486,7 @@ def grashof_type(linkage, rtol=1e-9):
     if excess > 0:
         return GrashofType("triple-rocker", False, shortest, ())
     name, rotating = {
-        0: ("double-crank", (LINK_NAMES[0], LINK_NAMES[1], LINK_NAMES[3])),
+        0: ("double-crank", (LINK_NAMES[1], LINK_NAMES[2], LINK_NAMES[3])),
         1: ("crank-rocker", (LINK_NAMES[1],)),
         2: ("double-rocker", (LINK_NAMES[2],)),
         3: ("rocker-crank", (LINK_NAMES[3],)),
@@ -494,18 +533,12 @@ class PlacedFourBar:
 
     def __post_init__(self):
         for name in ("O2", "O4"):
-            value = complex(getattr(self, name))
-            if not (math.isfinite(value.real) and math.isfinite(value.imag)):
-                raise LinkageError(f"{name} must be finite, got {value!r}")
-            object.__setattr__(self, name, value)
+            object.__setattr__(self, name, _check_point(name, getattr(self, name)))
         for name in ("r2", "r3", "r4", "r5"):
             object.__setattr__(self, name, _check_length(name, getattr(self, name)))
         if self.O2 == self.O4:
             raise LinkageError(f"the ground pivots O2 and O4 coincide at {self.O2}; the ground link must have length > 0")
-        theta_c = float(self.theta_c)
-        if not math.isfinite(theta_c):
-            raise LinkageError(f"theta_c must be finite, got {self.theta_c!r}")
-        object.__setattr__(self, "theta_c", theta_c)
+        object.__setattr__(self, "theta_c", _check_angle("theta_c", self.theta_c))
         object.__setattr__(self, "branch", _check_branch(self.branch))
 
     @classmethod
@@ -579,11 +612,20 @@ class PlacedFourBar:
     @classmethod
     def from_dict(cls, d):
         """Inverse of :meth:`to_dict`; raises LinkageError naming a missing or bad key."""
+        if not isinstance(d, Mapping):
+            raise LinkageError(f"a placed four-bar must be a dict with keys O2, O4, r2, r3, r4, r5, "
+                               f"theta_c and branch, got {d!r}")
         try:
-            O2 = complex(*map(float, d["O2"]))
-            O4 = complex(*map(float, d["O4"]))
+            O2, O4 = (_pair_as_point(name, d[name]) for name in ("O2", "O4"))
             return cls(O2, O4, d["r2"], d["r3"], d["r4"], d["r5"], d["theta_c"], d.get("branch", -1))
         except KeyError as exc:
             raise LinkageError(f"a placed four-bar needs the key {exc.args[0]!r}") from None
-        except TypeError as exc:
-            raise LinkageError(f"bad placed four-bar {d!r}: {exc}") from None
+
+
+def _pair_as_point(name, value):
+    """``[x, y]`` as the complex number x + iy, or LinkageError naming the key."""
+    try:
+        x, y = (float(c) for c in value)
+    except (TypeError, ValueError):
+        raise LinkageError(f"{name} must be a pair [x, y] of numbers, got {value!r}") from None
+    return _check_point(name, complex(x, y))
