@@ -35,6 +35,7 @@ from .kinematics import (
     transmission_angles,
 )
 from .sampling import sample_crank_rockers
+from .synthesis import Synthesis, synthesize
 
 __version__ = "0.1.0"
 
@@ -44,5 +45,6 @@ __all__ = [
     "superpose", "fourier_descriptors", "fourier_series", "reconstruct_curve", "turning_number",
     "CurveError", "LinkageError", "UnassemblableError", "FourBar", "PlacedFourBar",
     "coupler_curve", "coupler_curves", "crank_turns_fully", "grashof_type", "is_crank_rocker",
-    "joint_positions", "transmission_angles", "sample_crank_rockers", "__version__",
+    "joint_positions", "transmission_angles", "sample_crank_rockers", "Synthesis", "synthesize",
+    "__version__",
 ]

@@ -29,6 +29,7 @@ __all__ = [
     "linkage_descriptors",
     "build_dataset",
     "build_atlas",
+    "heldout_targets",
 ]
 
 #: Ranges of the retrieval atlas, wider than the paper's Eq. 2 so that slender and
@@ -215,3 +216,41 @@ def build_atlas(n=200_000, m=11, n_points=360, seed=12345, ranges=None, cache=Tr
     """
     ranges = dict(ATLAS_RANGES if ranges is None else ranges)
     return _build("atlas", n, m, n_points, seed, ranges, cache, progress, chunk_size)
+
+
+def heldout_targets(n, seed=2024, n_points=(40, 200), ranges=None):
+    """Test targets: coupler curves of fresh random crank-rockers, placed and mirrored at random
+    and given as 40-200 irregularly spaced points (random crank angles).
+
+    Only linkages with simple coupler curves are kept (the method's domain).
+
+    Parameters
+    ----------
+    n : int
+    seed : int, default 2024
+        Different from the training and atlas seeds, so the targets are unseen.
+    n_points : (int, int), default (40, 200)
+    ranges : dict, optional
+        Sampling ranges (default the paper's, Eq. 2).
+
+    Returns
+    -------
+    list of (points, PlacedFourBar)
+        ``points`` complex of shape (k,); the placed generating linkage.
+    """
+    from .kinematics import FourBar
+
+    rng = np.random.default_rng(seed)
+    ranges = dict(PAPER_RANGES if ranges is None else ranges)
+    targets = []
+    while len(targets) < n:
+        params = sample_crank_rockers(4 * (n - len(targets)), seed=rng, **ranges)
+        _, simple = linkage_descriptors(params, n_jobs=1)
+        for p in params[simple][: n - len(targets)]:
+            placed = FourBar.from_params(p).placed(
+                translation=complex(*rng.uniform(-50, 50, 2)), rotation=rng.uniform(0, 2 * np.pi),
+                scale=10 ** rng.uniform(-1, 2), mirror=bool(rng.integers(2)))
+            k = int(rng.integers(n_points[0], n_points[1] + 1))
+            angles = np.sort(rng.uniform(0, 2 * np.pi, k))
+            targets.append((placed.coupler_curve(angles=angles), placed))
+    return targets

@@ -41,7 +41,7 @@ from .dataset import build_dataset, cache_dir
 __all__ = ["make_paper_network", "train_paper_network", "paper_network", "predict_fourbars"]
 
 
-def make_paper_network(hidden_layer_sizes=(22, 5, 5), alpha=1e-4, max_iter=3000, random_state=0):
+def make_paper_network(hidden_layer_sizes=(22, 5, 5), alpha=1e-4, max_iter=1000, random_state=0):
     """An untrained estimator equivalent to the paper's Table 1 (see the module docstring).
 
     Parameters
@@ -49,7 +49,7 @@ def make_paper_network(hidden_layer_sizes=(22, 5, 5), alpha=1e-4, max_iter=3000,
     hidden_layer_sizes : tuple of int, default (22, 5, 5)
     alpha : float, default 1e-4
         L2 penalty, the regularisation part of ``msereg``.
-    max_iter : int, default 3000
+    max_iter : int, default 1000
         Quasi-Newton iterations.
     random_state : int, default 0
         Seed of the initial weights.
@@ -92,8 +92,9 @@ def paper_network(n=5000, seed=0, cache=True, **kwargs):
 
     from . import __version__
 
+    mlp_settings = make_paper_network(**kwargs).regressor.steps[-1][1].get_params()
     key = json.dumps({"n": n, "seed": seed, "sklearn": sklearn.__version__, "version": __version__,
-                      **kwargs}, sort_keys=True)
+                      **mlp_settings}, sort_keys=True, default=str)
     path = cache_dir() / f"paper-network-{hashlib.sha256(key.encode()).hexdigest()[:16]}.pkl"
     if cache and path.exists():
         try:

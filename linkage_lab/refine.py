@@ -1,0 +1,224 @@
+"""Local refinement of a four-bar against a target (scipy.optimize.least_squares, bounded).
+
+Two objectives:
+
+* :func:`refine_descriptors`, the paper's: make the linkage's Fourier descriptors match the
+  target's (shape only: position, size, orientation and mirror do not enter).
+* :func:`refine_points`, ours: move the *placed* linkage in the user's frame so that its
+  coupler curve passes through the given points. Each point gets its own crank angle as an
+  extra unknown (precision points without prescribed timing); a residual sees only the nine
+  linkage numbers and its own angle, a sparse Jacobian that least_squares exploits.
+
+A trial linkage that stops assembling is penalised, never a crash; every result is checked
+to be a crank-rocker (the crank turns fully).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import optimize
+from scipy.sparse import lil_matrix
+
+from .descriptors import fourier_descriptors
+from .kinematics import FourBar, PlacedFourBar, coupler_curves, coupler_points, crank_turns_fully
+from .retrieval import shape_embedding
+
+__all__ = ["RefineResult", "repair_crank_rocker", "refine_descriptors", "refine_points",
+           "is_crank_rocker_params"]
+
+#: Bounds of the normalised dimensions during refinement (r2 = 1): r1, r3, r4 stay longer
+#: than the crank, so a linkage whose crank turns fully is a crank-rocker.
+LOWER = np.array([1.0 + 1e-3, 1.0 + 1e-3, 1.0 + 1e-3, 1e-2, -np.inf])
+UPPER = np.array([60.0, 60.0, 60.0, 60.0, np.inf])
+#: Margin kept from the dead-centre (change-point) boundary, in crank lengths.
+MARGIN = 1e-3
+#: Residual given to each descriptor of a trial linkage that does not trace a simple curve.
+INFEASIBLE = 1.0
+
+
+@dataclass(frozen=True)
+class RefineResult:
+    """Outcome of a refinement.
+
+    Attributes
+    ----------
+    linkage : FourBar or PlacedFourBar
+    cost : float
+        RMS of the objective's residuals at the end.
+    nfev : int
+        Objective evaluations used.
+    """
+
+    linkage: object
+    cost: float
+    nfev: int
+
+
+def is_crank_rocker_params(params, margin=0.0):
+    """Vectorised: crank shortest and turning fully, for rows ``(r1, r3, r4, ...)`` with r2 = 1."""
+    p = np.asarray(params, dtype=float)
+    shortest = np.all(p[..., :3] > 1 + margin, axis=-1)
+    return shortest & crank_turns_fully(p) & _grashof_slack(p, margin)
+
+
+def _grashof_slack(p, margin):
+    r1, r3, r4 = p[..., 0], p[..., 1], p[..., 2]
+    return (r1 - 1 - np.abs(r3 - r4) >= margin) & (r3 + r4 - r1 - 1 >= margin)
+
+
+def _violations(r1, r2, r3, r4):
+    """Crank-rocker conditions as ``g <= 0`` (with the margin), for hinge penalties."""
+    m = MARGIN * r2
+    return np.stack([
+        r2 - r1 + m, r2 - r3 + m, r2 - r4 + m,           # the crank is the shortest link
+        np.abs(r3 - r4) - (r1 - r2) + m,                  # the crank turns fully ...
+        (r1 + r2) - (r3 + r4) + m,                        # ... at both dead centres
+    ], axis=-1)
+
+
+def repair_crank_rocker(params):
+    """The nearest-looking crank-rocker: lengths lifted above the crank, the r3-r4 dyad
+    stretched or evened until the crank turns fully. Leaves a crank-rocker unchanged.
+
+    Parameters
+    ----------
+    params : array_like of shape (5,)
+
+    Returns
+    -------
+    ndarray of shape (5,)
+    """
+    p = np.array(params, dtype=float)
+    p[:3] = np.maximum(p[:3], 1 + 10 * MARGIN)
+    p[3] = max(p[3], LOWER[3])
+    r1, r3, r4 = p[:3]
+    if r3 + r4 < r1 + 1 + 10 * MARGIN:                   # too short to reach: lengthen both
+        stretch = (r1 + 1 + 10 * MARGIN) / (r3 + r4)
+        r3, r4 = r3 * stretch, r4 * stretch
+    gap = abs(r3 - r4) - (r1 - 1 - 10 * MARGIN)
+    if gap > 0:                                           # too uneven: move both to the middle
+        shift = np.sign(r3 - r4) * gap / 2
+        r3, r4 = r3 - shift, r4 + shift
+    p[1:3] = r3, r4
+    return p
+
+
+def _descriptor_residuals(batch, target, objective, m, n_points):
+    curves = coupler_curves(batch, n_points)
+    d, ok = fourier_descriptors(curves, m, return_mask=True)
+    feature = shape_embedding if objective == "shape" else (lambda x: x)
+    diff = feature(d) - feature(target)
+    diff[~ok] = INFEASIBLE
+    r1, r3, r4 = batch[:, 0], batch[:, 1], batch[:, 2]
+    hinge = np.maximum(_violations(r1, 1.0, r3, r4)[:, 3:], 0)
+    return np.concatenate([diff, 10 * hinge], axis=1)
+
+
+def refine_descriptors(params, target_descriptors, objective="paper", m=11, n_points=180,
+                       max_nfev=40):
+    """Refine normalised dimensions so the descriptors match a target's (the paper's step).
+
+    Parameters
+    ----------
+    params : array_like of shape (5,)
+        Start ``(r1, r3, r4, r5, theta_c)``; repaired into a crank-rocker first.
+    target_descriptors : array_like of shape (2m,)
+    objective : {"paper", "shape"}, default "paper"
+        "paper": differences of the 22 descriptors ``[A, alpha]`` as printed;
+        "shape": differences of :func:`shape_embedding`, smoother where a phase folds.
+    m : int, default 11
+    n_points : int, default 180
+        Points of the trial coupler curves (a coarse curve is cheap and enough).
+    max_nfev : int, default 40
+
+    Returns
+    -------
+    RefineResult
+        ``linkage`` a crank-rocker :class:`FourBar` (branch -1); ``cost`` the RMS residual.
+    """
+    if objective not in ("paper", "shape"):
+        raise ValueError(f"objective must be 'paper' or 'shape', got {objective!r}")
+    target = np.asarray(target_descriptors, dtype=float)
+    x0 = np.clip(repair_crank_rocker(params), LOWER + 1e-9, UPPER - 1e-9)
+    step = 1e-6 * np.maximum(1.0, np.abs(x0))
+
+    def residuals(x):
+        return _descriptor_residuals(x[None], target, objective, m, n_points)[0]
+
+    def jacobian(x):
+        # one batched call evaluates the base point and all five forward steps
+        batch = np.vstack([x, x + np.diag(step)])
+        r = _descriptor_residuals(batch, target, objective, m, n_points)
+        return ((r[1:] - r[0]) / step[:, None]).T
+
+    fit = optimize.least_squares(residuals, x0, jac=jacobian, bounds=(LOWER, UPPER),
+                                 max_nfev=max_nfev, x_scale="jac")
+    best = fit.x if is_crank_rocker_params(fit.x, MARGIN / 2) else x0
+    cost = float(np.sqrt(np.mean(residuals(best)[: 2 * m] ** 2)))
+    return RefineResult(FourBar.from_params(best), cost, int(fit.nfev))
+
+
+def _unpack(x):
+    return complex(x[0], x[1]), complex(x[2], x[3]), x[4], x[5], x[6], x[7], x[8]
+
+
+def refine_points(placed, points, angles=None, max_nfev=60, penalty=100.0):
+    """Fit a placed four-bar to target points, each point with its own free crank angle.
+
+    Parameters
+    ----------
+    placed : PlacedFourBar
+        The start, in the points' frame (for example from a similarity placement).
+    points : complex ndarray of shape (N,)
+    angles : ndarray of shape (N,), optional
+        Start crank angles; by default the angle of the nearest point of the placed curve.
+    max_nfev : int, default 60
+    penalty : float, default 100
+        Weight of the hinge penalties that keep the linkage a crank-rocker.
+
+    Returns
+    -------
+    RefineResult
+        ``linkage`` a crank-rocker PlacedFourBar (the start if the fit could not keep one);
+        ``cost`` the RMS distance from the points to the coupler positions at their angles.
+    """
+    z = np.asarray(points, dtype=complex).ravel()
+    N = z.size
+    if angles is None:
+        angles = nearest_crank_angles(placed, z)
+    branch = placed.branch
+    scale = placed.r2
+
+    def residuals(x):
+        O2, O4, r2, r3, r4, r5, theta_c = _unpack(x)
+        P = coupler_points(O2, O4, r2, r3, r4, r5, theta_c, branch, x[9:], clip=True)
+        gap = P - z
+        hinge = np.maximum(_violations(abs(O4 - O2), r2, r3, r4), 0) / scale
+        return np.concatenate([gap.real, gap.imag, penalty * hinge])
+
+    sparsity = lil_matrix((2 * N + 5, 9 + N), dtype=int)
+    sparsity[:, :9] = 1
+    sparsity[np.arange(N), 9 + np.arange(N)] = 1
+    sparsity[N + np.arange(N), 9 + np.arange(N)] = 1
+    x0 = np.concatenate([[placed.O2.real, placed.O2.imag, placed.O4.real, placed.O4.imag,
+                          placed.r2, placed.r3, placed.r4, placed.r5, placed.theta_c], angles])
+    lower = np.full(x0.size, -np.inf)
+    lower[4:8] = 1e-9
+    fit = optimize.least_squares(residuals, x0, jac_sparsity=sparsity, bounds=(lower, np.inf),
+                                 max_nfev=max_nfev, x_scale="jac", method="trf")
+    candidate = PlacedFourBar(*_unpack(fit.x), branch=branch)
+    start_cost = float(np.sqrt(np.mean(np.abs(residuals(x0)[: 2 * N]) ** 2) * 2))
+    if not is_crank_rocker_params(candidate.to_fourbar().params, MARGIN / 2):
+        return RefineResult(placed, start_cost, int(fit.nfev))
+    cost = float(np.sqrt(np.mean(residuals(fit.x)[: 2 * N] ** 2) * 2))
+    return RefineResult(candidate, cost, int(fit.nfev))
+
+
+def nearest_crank_angles(placed, points, n_samples=720):
+    """For each point, the crank angle of the nearest of ``n_samples`` coupler-curve points."""
+    t = 2 * np.pi * np.arange(n_samples) / n_samples
+    curve = placed.coupler_curve(angles=t)
+    z = np.asarray(points, dtype=complex).ravel()
+    return t[np.argmin(np.abs(z[:, None] - curve[None, :]), axis=1)]

@@ -1,0 +1,81 @@
+"""Retrieval from an atlas: the nearest shapes to a target, as starting four-bars.
+
+The paper's phases ``alpha_k`` are folded into ``[0, pi/2]`` (Eqs 17-19), which identifies
+``alpha`` with ``-alpha`` and ``alpha + pi``; and the phase of a harmonic with a tiny amplitude
+is noise. Both make plain Euclidean distance between descriptor vectors jumpy. The
+*shape embedding* ``A_k (cos 2 alpha_k, sin 2 alpha_k)`` is invariant to the same fold, loses
+nothing (``2 alpha`` in ``[0, pi]`` is recovered from its cosine) and weights each phase by its
+amplitude, so near shapes are near points.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+from sklearn.neighbors import NearestNeighbors
+
+from .dataset import build_atlas
+
+__all__ = ["shape_embedding", "Atlas", "default_atlas"]
+
+
+def shape_embedding(descriptors):
+    """``[A_k cos 2 alpha_k, A_k sin 2 alpha_k]`` from ``[A_1..A_m, alpha_1..alpha_m]``.
+
+    Parameters
+    ----------
+    descriptors : array_like of shape (..., 2m)
+
+    Returns
+    -------
+    ndarray of shape (..., 2m)
+
+    Examples
+    --------
+    >>> shape_embedding([0.5, 0.0]).tolist()
+    [0.5, 0.0]
+    """
+    d = np.asarray(descriptors, dtype=float)
+    m = d.shape[-1] // 2
+    A, alpha = d[..., :m], d[..., m:]
+    return np.concatenate([A * np.cos(2 * alpha), A * np.sin(2 * alpha)], axis=-1)
+
+
+class Atlas:
+    """Nearest-neighbour search over the shape embeddings of an atlas of four-bars.
+
+    Parameters
+    ----------
+    descriptors : ndarray of shape (N, 2m)
+    params : ndarray of shape (N, 5)
+        The linkages ``(r1, r3, r4, r5, theta_c)``, branch -1.
+    """
+
+    def __init__(self, descriptors, params):
+        self.descriptors = np.asarray(descriptors, dtype=float)
+        self.params = np.asarray(params, dtype=float)
+        self._index = NearestNeighbors().fit(shape_embedding(self.descriptors))
+
+    def __len__(self):
+        return len(self.params)
+
+    def nearest(self, descriptors, k=10):
+        """The ``k`` atlas linkages whose shapes are nearest a target's descriptors.
+
+        Returns
+        -------
+        params : ndarray of shape (k, 5)
+        distances : ndarray of shape (k,)
+            In the shape embedding.
+        """
+        k = min(int(k), len(self))
+        dist, idx = self._index.kneighbors(shape_embedding(np.atleast_2d(descriptors)), k)
+        return self.params[idx[0]], dist[0]
+
+
+@lru_cache(maxsize=4)
+def default_atlas(n=200_000, seed=12345):
+    """The retrieval atlas of :func:`build_atlas` (cached on disk, and in memory per process)."""
+    atlas = build_atlas(n, seed=seed)
+    return Atlas(atlas.X, atlas.Y)

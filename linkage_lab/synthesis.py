@@ -1,0 +1,308 @@
+"""``synthesize(points)``: the whole method, from target points to a placed crank-rocker.
+
+Two pipelines share every step but the first:
+
+``method="paper"`` (Khan et al. 2015): the target's descriptors go through the paper's
+network; its proposal is refined so that the descriptors match (the paper's objective); the
+result is placed onto the target by the best similarity.
+
+``method="atlas"`` (ours, the default): the nearest shapes in a large atlas of coupler curves
+plus the network's proposal are several starts; each is refined on the descriptors (on the
+smoother shape embedding, with a coarse curve) and placed; the best few by point error are
+then fitted to the given points directly (each point with its own crank angle), and the one
+with the smallest RMS point error wins.
+
+Internally the target is moved to its centroid and scaled to unit RMS radius, so that every
+tolerance is free of the user's units; the answer is moved back.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .curves import (as_curve, best_similarity, is_simple_curve, resample_by_arc_length,
+                     rms_point_error, rms_radius, shape_distance, smooth_closed_curve)
+from .descriptors import fourier_descriptors, turning_number
+from .errors import CurveError
+from .kinematics import FourBar, PlacedFourBar, coupler_curve, grashof_type
+from .refine import refine_descriptors, refine_points
+
+__all__ = ["Synthesis", "synthesize", "place_fourbar", "prepare_target", "MIN_POINTS"]
+
+#: Fewest target points accepted.
+MIN_POINTS = 8
+#: Dense samples of a coupler curve when measuring point errors (as the literature index does).
+ERROR_SAMPLES = 7200
+
+
+@dataclass
+class Synthesis:
+    """What :func:`synthesize` found.
+
+    Attributes
+    ----------
+    method : str
+    points : complex ndarray
+        The given points, in the user's frame.
+    target_curve : complex ndarray
+        The smooth closed curve made from them (user's frame).
+    proposal : FourBar or None
+        The network's proposal (normalised).
+    refined : FourBar
+        The winning start after refinement on descriptors (normalised).
+    fourbar : FourBar
+        The final linkage in normal form (r2 = 1), same shape as ``placed``.
+    placed : PlacedFourBar
+        The final linkage in the user's units and frame.
+    descriptor_error : float
+        RMS difference of the 2m descriptors, result against target (NaN if the result's
+        coupler curve is not simple, which only the paper's pipeline can return).
+    shape_distance : float
+        :func:`shape_distance` of the coupler curve to the target curve.
+    rms_error : float
+        RMS distance from the given points to the coupler curve, user's units.
+    rms_error_relative : float
+        The same divided by the points' RMS radius.
+    timings : dict
+        Seconds spent per stage and in total.
+    n_starts : int
+        Starting four-bars tried.
+    """
+
+    method: str
+    points: np.ndarray
+    target_curve: np.ndarray
+    proposal: FourBar | None
+    refined: FourBar
+    fourbar: FourBar
+    placed: PlacedFourBar
+    descriptor_error: float
+    shape_distance: float
+    rms_error: float
+    rms_error_relative: float
+    timings: dict = field(default_factory=dict)
+    n_starts: int = 0
+
+    @property
+    def grashof(self):
+        """Grashof type of the result (a crank-rocker by construction)."""
+        return grashof_type(self.placed)
+
+    def coupler_curve(self, n_points=720):
+        """The result's coupler curve in the user's frame."""
+        return self.placed.coupler_curve(n_points)
+
+    def to_dict(self):
+        """JSON-ready summary; ``["placed"]`` is DESIGN.md's placed four-bar."""
+        def fourbar_dict(fb):
+            return None if fb is None else dict(zip(("r1", "r3", "r4", "r5", "theta_c"),
+                                                    fb.params.tolist()), branch=fb.branch)
+        return {
+            "method": self.method,
+            "placed": self.placed.to_dict(),
+            "fourbar": fourbar_dict(self.fourbar),
+            "proposal": fourbar_dict(self.proposal),
+            "refined": fourbar_dict(self.refined),
+            "grashof_type": self.grashof.name,
+            "errors": {
+                "descriptor_error": self.descriptor_error,
+                "shape_distance": self.shape_distance,
+                "rms_point_error": self.rms_error,
+                "rms_point_error_relative": self.rms_error_relative,
+            },
+            "n_points": int(self.points.size),
+            "n_starts": self.n_starts,
+            "timings_s": dict(self.timings),
+        }
+
+    def to_json(self, indent=2):
+        """:meth:`to_dict` as a JSON string."""
+        return json.dumps(self.to_dict(), indent=indent)
+
+    def plot(self, ax=None, crank_angle=0.0):
+        """The given points, the target curve, the coupler curve and the linkage."""
+        from .plotting import draw_linkage
+
+        ax = draw_linkage(self.placed, crank_angle=crank_angle, ax=ax, label="synthesised coupler curve")
+        ax.plot(self.target_curve.real, self.target_curve.imag, ":", color="0.4", lw=1, label="target curve")
+        ax.plot(self.points.real, self.points.imag, "o", ms=4, mfc="none", color="k", label="given points")
+        ax.set_title(f"{self.method}: RMS point error {self.rms_error_relative:.2%} of the RMS radius")
+        ax.legend(loc="best", fontsize="small")
+        return ax
+
+
+@dataclass(frozen=True)
+class _Target:
+    points: np.ndarray   # normalised given points
+    curve: np.ndarray    # normalised smooth closed curve
+    descriptors: np.ndarray
+    centre: complex
+    radius: float
+
+
+def prepare_target(points, n_points=360):
+    """Check, normalise and smooth target points (see the module docstring).
+
+    Raises
+    ------
+    CurveError
+        Too few points, NaN, all points on a line, or not a simple closed curve.
+    """
+    z = as_curve(points)
+    if z.size < MIN_POINTS:
+        raise CurveError(f"synthesis needs at least {MIN_POINTS} points along the closed curve, got {z.size}")
+    centre = complex(z.mean())
+    radius = rms_radius(z)
+    zn = (z - centre) / radius
+    spread = np.linalg.svd(np.column_stack([zn.real, zn.imag]), compute_uv=False)
+    if spread[1] < 1e-6 * spread[0]:
+        raise CurveError("the points lie on a line: a closed curve needs some width")
+    curve = smooth_closed_curve(zn, n_points)
+    if not is_simple_curve(curve):
+        # a spline through sparse points can overshoot into a small loop near a sharp corner
+        polygon = resample_by_arc_length(zn, n_points)
+        if not is_simple_curve(zn):
+            raise CurveError(
+                "the target is not a simple closed curve: it crosses itself "
+                f"(turning number {turning_number(zn):+d}). The method covers simple closed "
+                "curves only; figure-eights and curves with loops are excluded."
+            )
+        curve = polygon
+    return _Target(zn, curve, fourier_descriptors(curve), centre, radius)
+
+
+def place_fourbar(fourbar, target_curve):
+    """Place a normalised four-bar onto a target curve by the best similarity (mirror allowed).
+
+    Returns
+    -------
+    PlacedFourBar
+    """
+    similarity, _ = best_similarity(coupler_curve(fourbar, 360), target_curve, mirror=True)
+    return fourbar.placed(similarity.offset, similarity.rotation, similarity.scale, similarity.mirror)
+
+
+def _point_error(placed, points, n_samples=1440):
+    return rms_point_error(points, placed.coupler_curve(n_samples))
+
+
+def _starts(method, target, k, atlas, network):
+    from .network import paper_network, predict_fourbars
+    from .retrieval import default_atlas
+
+    net = paper_network() if network is None else network
+    proposal = predict_fourbars(net, target.descriptors)[0]
+    if method == "paper":
+        return proposal, [proposal]
+    atlas = default_atlas() if atlas is None else atlas
+    neighbours, _ = atlas.nearest(target.descriptors, k)
+    return proposal, [*neighbours, proposal]
+
+
+def synthesize(points, method="atlas", seed=0, n_starts=12, n_fits=3, tol=1e-3,
+               fit_points=None, atlas=None, network=None):
+    """Find a crank-rocker whose coupler point traces the given closed curve.
+
+    Parameters
+    ----------
+    points : complex (N,) or real (N, 2), N >= 8
+        Points along a simple closed curve, in any units, position and orientation: a dense
+        curve or sparse, irregularly spaced points (which are made into a periodic spline).
+    method : {"atlas", "paper"}, default "atlas"
+    seed : int, default 0
+        Kept for reproducibility of any random choice (the pipelines are deterministic).
+    n_starts : int, default 12
+        Atlas neighbours tried (method "atlas"); the network's proposal is one more.
+    n_fits : int, default 3
+        Best starts (by point error after placement) that get the final fit to the points.
+    tol : float, default 1e-3
+        Stop early once a start reaches this RMS point error (relative to the RMS radius).
+    fit_points : bool, optional
+        Fit the placed linkage to the points at the end; default True for "atlas", False for
+        "paper" (which then is the published pipeline plus placement only).
+    atlas : retrieval.Atlas, optional
+        Default :func:`retrieval.default_atlas` (built and cached on first use).
+    network : fitted estimator, optional
+        Default :func:`network.paper_network` (trained and cached on first use).
+
+    Returns
+    -------
+    Synthesis
+
+    Raises
+    ------
+    CurveError
+        For fewer than 8 points, NaN, collinear points, or a curve that crosses itself.
+    """
+    if method not in ("atlas", "paper"):
+        raise ValueError(f"method must be 'atlas' or 'paper', got {method!r}")
+    fit_points = (method == "atlas") if fit_points is None else bool(fit_points)
+    clock = time.perf_counter()
+    timings = {}
+    target = prepare_target(points)
+    timings["prepare"] = time.perf_counter() - clock
+
+    tick = time.perf_counter()
+    proposal, starts = _starts(method, target, n_starts, atlas, network)
+    timings["starts"] = time.perf_counter() - tick
+
+    tick = time.perf_counter()
+    objective, n_curve, nfev = ("paper", 360, 100) if method == "paper" else ("shape", 180, 20)
+    tried = []
+    for params in starts:
+        refined = refine_descriptors(params, target.descriptors, objective, n_points=n_curve,
+                                     max_nfev=nfev).linkage
+        placed = place_fourbar(refined, target.curve)
+        tried.append((_point_error(placed, target.points), refined, placed))
+        if tried[-1][0] < tol:
+            break
+    tried.sort(key=lambda item: item[0])
+    timings["refine"] = time.perf_counter() - tick
+
+    tick = time.perf_counter()
+    if fit_points:
+        fitted = []
+        for error, refined, placed in tried[:n_fits]:
+            if error >= tol:
+                placed = refine_points(placed, target.points).linkage
+                error = _point_error(placed, target.points)
+            fitted.append((error, refined, placed))
+            if error < tol:
+                break
+        tried = sorted(fitted, key=lambda item: item[0])
+    timings["fit"] = time.perf_counter() - tick
+
+    _, refined, placed_n = tried[0]
+    placed = _to_user_frame(placed_n, target)
+    curve = placed.coupler_curve(ERROR_SAMPLES)
+    z = as_curve(points)
+    target_curve = target.centre + target.radius * target.curve
+    rms = rms_point_error(z, curve)
+    result_descriptors = fourier_descriptors(curve[None])[0]  # NaN if the result is not simple
+    timings["total"] = time.perf_counter() - clock
+    return Synthesis(
+        method=method,
+        points=z,
+        target_curve=target_curve,
+        proposal=FourBar.from_params(proposal),
+        refined=refined,
+        fourbar=placed.to_fourbar(),
+        placed=placed,
+        descriptor_error=float(np.sqrt(np.mean((result_descriptors - target.descriptors) ** 2))),
+        shape_distance=shape_distance(curve, target_curve),
+        rms_error=rms,
+        rms_error_relative=rms / rms_radius(z),
+        timings=timings,
+        n_starts=len(starts),
+    )
+
+
+def _to_user_frame(placed, target):
+    """Undo the normalisation: z -> centre + radius * z."""
+    s, c = target.radius, target.centre
+    return PlacedFourBar(c + s * placed.O2, c + s * placed.O4, s * placed.r2, s * placed.r3,
+                         s * placed.r4, s * placed.r5, placed.theta_c, placed.branch)
