@@ -5,7 +5,8 @@ With the crank ``s = r2 = 1`` the shortest link:
 1. choose ``p`` uniformly in ``[1, 5]``;
 2. choose ``l`` uniformly in ``[p, 5]`` (so l is the longest link);
 3. choose ``q`` uniformly so that ``s + l <= p + q <= p + l``, i.e. ``q`` in ``[s + l - p, l]``
-   (Grashof's condition with the crank shortest: a crank-rocker);
+   (Grashof's condition with the crank shortest: a crank-rocker); with a ``length_range``
+   starting above 1 the low end is raised to it, so that q too stays in the range;
 4. assign p, q, l to r1, r3, r4 in a random order.
 
 ``r5`` and ``theta_c`` are drawn uniformly within their limits (Eq. 2: ``1 <= r5 <= 5``,
@@ -25,7 +26,10 @@ PAPER_RANGES = {"length_range": (1.0, 5.0), "r5_range": (1.0, 5.0), "theta_c_ran
 
 
 def _check_range(name, bounds, lowest=None):
-    lo, hi = (float(b) for b in bounds)
+    try:
+        lo, hi = (float(b) for b in bounds)
+    except (TypeError, ValueError):
+        raise LinkageError(f"{name} must be a (low, high) pair of numbers, got {bounds!r}") from None
     if not (np.isfinite(lo) and np.isfinite(hi) and lo <= hi):
         raise LinkageError(f"{name} must be a finite (low, high) pair with low <= high, got {bounds!r}")
     if lowest is not None and lo < lowest:
@@ -75,7 +79,7 @@ def sample_crank_rockers(n, seed=None, length_range=(1.0, 5.0), r5_range=(1.0, 5
     s = 1.0
     p = rng.uniform(lo, hi, n)
     l = rng.uniform(p, hi)
-    q = rng.uniform(s + l - p, l)
+    q = rng.uniform(np.maximum(s + l - p, lo), l)  # the maximum only acts when lo > s
     pql = np.stack([p, q, l], axis=1)
     order = np.argsort(rng.random((n, 3)), axis=1)  # a random permutation per row
     r1_r3_r4 = np.take_along_axis(pql, order, axis=1)
