@@ -27,6 +27,7 @@ import os
 import pickle
 import tempfile
 import warnings
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -38,7 +39,8 @@ from sklearn.preprocessing import MinMaxScaler
 
 from .dataset import build_dataset, cache_dir
 
-__all__ = ["make_paper_network", "train_paper_network", "paper_network", "predict_fourbars"]
+__all__ = ["make_paper_network", "train_paper_network", "paper_network", "predict_fourbars",
+           "NetworkEvaluation", "evaluate_network", "learning_curve"]
 
 
 def make_paper_network(hidden_layer_sizes=(22, 5, 5), alpha=1e-4, max_iter=1000, random_state=0):
@@ -127,3 +129,92 @@ def predict_fourbars(net, descriptors):
     Y = np.asarray(net.predict(d)).reshape(len(d), 5)
     Y[:, :4] = np.maximum(Y[:, :4], 1e-3)
     return Y
+
+
+@dataclass(frozen=True)
+class NetworkEvaluation:
+    """How well a network's four-bars reproduce test curves (one row per test curve).
+
+    Attributes
+    ----------
+    predicted : ndarray of shape (N, 5)
+        The network's ``(r1, r3, r4, r5, theta_c)``.
+    dimension_error : ndarray of shape (N, 5)
+        ``|predicted - true|`` per dimension (theta_c wrapped into [0, pi]).
+    descriptor_error : ndarray of shape (N,)
+        RMS difference of the descriptors of the predicted four-bar's curve and the target's;
+        NaN where the predicted linkage does not trace a simple closed curve.
+    shape_distance : ndarray of shape (N,)
+        :func:`linkage_lab.shape_distance` of the predicted curve to the true one (NaN likewise).
+    """
+
+    predicted: np.ndarray
+    dimension_error: np.ndarray
+    descriptor_error: np.ndarray
+    shape_distance: np.ndarray
+
+    @property
+    def valid(self):
+        """Rows whose predicted four-bar traces a simple closed curve."""
+        return ~np.isnan(self.descriptor_error)
+
+    def summary(self):
+        """Medians over the test set, and the share of usable predictions."""
+        return {
+            "n": len(self.predicted),
+            "usable": float(self.valid.mean()),
+            "median_dimension_error": dict(zip(("r1", "r3", "r4", "r5", "theta_c"),
+                                               np.median(self.dimension_error, axis=0).round(4).tolist())),
+            "median_descriptor_error": float(np.nanmedian(self.descriptor_error)),
+            "median_shape_distance": float(np.nanmedian(self.shape_distance)),
+        }
+
+
+def evaluate_network(net, X, Y, n_points=360):
+    """Compare a network's four-bars with the true ones on test descriptors ``X`` and dimensions ``Y``.
+
+    Returns
+    -------
+    NetworkEvaluation
+    """
+    from .curves import shape_distance
+    from .dataset import linkage_descriptors
+    from .kinematics import coupler_curves
+
+    X, Y = np.asarray(X, dtype=float), np.asarray(Y, dtype=float)
+    predicted = predict_fourbars(net, X)
+    error = np.abs(predicted - Y)
+    error[:, 4] = np.abs(np.angle(np.exp(1j * (predicted[:, 4] - Y[:, 4]))))
+    d, ok = linkage_descriptors(predicted, m=X.shape[1] // 2, n_points=n_points)
+    descriptor_error = np.sqrt(np.mean((d - X) ** 2, axis=1))
+    true_curves = coupler_curves(Y, n_points)
+    pred_curves = coupler_curves(predicted, n_points)
+    shapes = np.full(len(X), np.nan)
+    for i in np.flatnonzero(ok):  # one Procrustes search per usable prediction
+        shapes[i] = shape_distance(pred_curves[i], true_curves[i])
+    return NetworkEvaluation(predicted, error, descriptor_error, shapes)
+
+
+def learning_curve(sizes, X_test, Y_test, seed=0, **kwargs):
+    """Train the paper's network on growing training sets and evaluate each on a fixed test set.
+
+    Parameters
+    ----------
+    sizes : sequence of int
+        Training-set sizes (linkages drawn; non-simple curves are then excluded).
+    X_test, Y_test : ndarray
+    seed : int, default 0
+    **kwargs
+        Passed to :func:`make_paper_network` (e.g. a larger ``hidden_layer_sizes``).
+
+    Returns
+    -------
+    list of dict
+        One :meth:`NetworkEvaluation.summary` per size, with ``"train_size"`` added.
+    """
+    rows = []
+    for size in sizes:
+        X, Y = build_dataset(int(size), seed=seed)
+        evaluation = evaluate_network(train_paper_network(X, Y, **kwargs), X_test, Y_test)
+        rows.append({"train_size": len(X), **evaluation.summary()})
+    return rows

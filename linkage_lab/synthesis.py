@@ -31,7 +31,7 @@ from .errors import CurveError
 from .kinematics import FourBar, PlacedFourBar, coupler_curve, grashof_type
 from .refine import refine_descriptors, refine_points
 
-__all__ = ["Synthesis", "synthesize", "place_fourbar", "prepare_target", "MIN_POINTS"]
+__all__ = ["Synthesis", "synthesize", "place_fourbar", "prepare_target", "finish_synthesis", "MIN_POINTS"]
 
 #: Fewest target points accepted.
 MIN_POINTS = 8
@@ -51,9 +51,9 @@ class Synthesis:
     target_curve : complex ndarray
         The smooth closed curve made from them (user's frame).
     proposal : FourBar or None
-        The network's proposal (normalised).
-    refined : FourBar
-        The winning start after refinement on descriptors (normalised).
+        The network's proposal (normalised); None for a method without one.
+    refined : FourBar or None
+        The winning start after refinement on descriptors (normalised); None if not refined.
     fourbar : FourBar
         The final linkage in normal form (r2 = 1), same shape as ``placed``.
     placed : PlacedFourBar
@@ -277,6 +277,17 @@ def synthesize(points, method="atlas", seed=0, n_starts=12, n_fits=3, tol=1e-3,
     timings["fit"] = time.perf_counter() - tick
 
     _, refined, placed_n = tried[0]
+    return finish_synthesis(method, points, target, FourBar.from_params(proposal), refined,
+                            placed_n, timings, clock, len(starts))
+
+
+def finish_synthesis(method, points, target, proposal, refined, placed_n, timings, clock, n_starts):
+    """Move a placed linkage found in the target's normal frame back to the user's, measure it.
+
+    Returns
+    -------
+    Synthesis
+    """
     placed = _to_user_frame(placed_n, target)
     curve = placed.coupler_curve(ERROR_SAMPLES)
     z = as_curve(points)
@@ -288,7 +299,7 @@ def synthesize(points, method="atlas", seed=0, n_starts=12, n_fits=3, tol=1e-3,
         method=method,
         points=z,
         target_curve=target_curve,
-        proposal=FourBar.from_params(proposal),
+        proposal=proposal,
         refined=refined,
         fourbar=placed.to_fourbar(),
         placed=placed,
@@ -297,7 +308,7 @@ def synthesize(points, method="atlas", seed=0, n_starts=12, n_fits=3, tol=1e-3,
         rms_error=rms,
         rms_error_relative=rms / rms_radius(z),
         timings=timings,
-        n_starts=len(starts),
+        n_starts=n_starts,
     )
 
 
