@@ -1,0 +1,104 @@
+"""Roberts-Chebyshev cognates: three different four-bars that trace the same coupler curve.
+
+With complex vectors, write the original as ``a = A - O2`` (crank), ``b = B - A`` (coupler),
+``c = B - O4`` (rocker) and the tracer point ``P = A + w b`` with ``w = (r5 / r3) exp(i theta_c)``.
+Substituting the loop ``O2 + a + b = O4 + c`` into P gives the two other ways of reaching P:
+
+* the third ground pivot ``O7 = O2 + w (O4 - O2)`` (triangle O2 O4 O7 similar to A B P);
+* cognate 2 (pivots O2, O7): ``P = O2 + w b + a``, a link ``O2 A2 = w b``, a coupler with
+  ``A2 P = a`` and ``A2 C = w a``, a rocker ``O7 C = w c``;
+* cognate 3 (pivots O7, O4): ``P = O7 + (1 - w) a + w c``, a link ``O7 C3 = (1 - w) a`` that
+  turns with the original crank, a coupler with ``C3 P = w c`` and ``C3 B3 = -(1 - w) c``, a
+  rocker ``O4 B3 = -(1 - w) b``.
+
+Cognate 3's input link turns with the original crank, so a crank-rocker's cognate 3 is a
+crank-rocker too; cognate 2's ground links turn with the original coupler and rocker (which
+only rock), so it is a double-rocker whose coupler turns fully. Driven by its rocking input
+link, cognate 2 passes through toggle positions where it changes assembly branch; its
+``branch`` is the one it has at the original's crank angle 0.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .kinematics import FourBar, PlacedFourBar, joint_positions
+
+__all__ = ["cognates", "cognate_crank_offsets"]
+
+
+def _as_placed(linkage):
+    if isinstance(linkage, PlacedFourBar):
+        return linkage
+    if isinstance(linkage, FourBar):
+        return linkage.placed()
+    raise TypeError(f"expected a FourBar or PlacedFourBar, got {type(linkage).__name__}")
+
+
+def _branch_of(O4, A, B):
+    """The placed form's branch: the sign of the turn from A - O4 to B - O4."""
+    return 1 if ((B - O4) * np.conj(A - O4)).imag > 0 else -1
+
+
+def _ratio(placed):
+    return placed.r5 / placed.r3 * np.exp(1j * placed.theta_c)
+
+
+def cognates(linkage):
+    """The three Roberts-Chebyshev cognates (the original first) in the original's frame.
+
+    Parameters
+    ----------
+    linkage : FourBar or PlacedFourBar
+        Must assemble at crank angle 0 of its own placed form (any crank-rocker does).
+
+    Returns
+    -------
+    list of PlacedFourBar
+        ``[original, cognate 2 (pivots O2, O7), cognate 3 (pivots O7, O4)]``. All three trace
+        the same coupler curve over the original's motion; use :func:`grashof_type` to see
+        which can be driven by a full-turning crank. See :func:`cognate_crank_offsets` for how
+        their input angles follow the original's.
+
+    Examples
+    --------
+    >>> from linkage_lab import grashof_type
+    >>> [grashof_type(c).name for c in cognates(FourBar(3, 3, 2.5, 1, 5))]
+    ['crank-rocker', 'double-rocker', 'crank-rocker']
+    """
+    original = _as_placed(linkage)
+    w = _ratio(original)
+    O2, O4 = original.O2, original.O4
+    O7 = O2 + w * (O4 - O2)
+    pos = joint_positions(original, angles=[0.0])
+    A, B = pos.A[0], pos.B[0]
+    if np.isnan(B):
+        raise ValueError("the linkage must assemble at crank angle 0 to build its cognates")
+    a, b, c = A - O2, B - A, B - O4
+    # cognate 2: crank pin A2 = O2 + w b, coupler pin C = A2 + w a, tracer P = A2 + a
+    A2, C2 = O2 + w * b, O2 + w * b + w * a
+    second = PlacedFourBar(O2, O7, abs(w) * original.r3, abs(w) * original.r2, abs(w) * original.r4,
+                           original.r2, float(np.angle(1 / w)), _branch_of(O7, A2, C2))
+    # cognate 3: crank pin C3 = O7 + (1 - w) a, coupler pin B3 = C3 - (1 - w) c, tracer P = C3 + w c
+    C3 = O7 + (1 - w) * a
+    B3 = C3 - (1 - w) * c
+    third = PlacedFourBar(O7, O4, abs(1 - w) * original.r2, abs(1 - w) * original.r4,
+                          abs(1 - w) * original.r3, abs(w) * original.r4,
+                          float(np.angle(-w / (1 - w))), _branch_of(O4, C3, B3))
+    return [original, second, third]
+
+
+def cognate_crank_offsets(linkage):
+    """How the cognates' input angles follow the original crank angle t.
+
+    Returns
+    -------
+    offset3 : float
+        Cognate 3's crank angle is ``t + offset3`` (its crank is ``(1 - w) a``).
+
+    Notes
+    -----
+    Cognate 2's input link is ``w b``, parallel to the original coupler, so its angle is not a
+    fixed offset of t; its positions follow from the original's joints.
+    """
+    return float(np.angle(1 - _ratio(_as_placed(linkage))))
