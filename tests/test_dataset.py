@@ -1,0 +1,281 @@
+"""Tests of linkage_lab.dataset: training sets, atlases, their cache, held-out targets."""
+
+import numpy as np
+import pytest
+from scipy import optimize
+
+import linkage_lab
+from linkage_lab import (FourBar, coupler_curve, crank_turns_fully, fourier_descriptors,
+                         is_crank_rocker, rms_point_error)
+from linkage_lab import dataset
+from linkage_lab.curves import is_simple_curve, rms_radius
+from linkage_lab.descriptors import turning_number
+from linkage_lab.sampling import sample_crank_rockers
+
+
+@pytest.fixture
+def cache(tmp_path, monkeypatch):
+    """An empty, private cache directory for one test."""
+    monkeypatch.setenv("LINKAGE_LAB_CACHE", str(tmp_path))
+    return tmp_path
+
+
+@pytest.fixture(scope="module")
+def small():
+    return dataset.build_dataset(400, seed=11, cache=False)
+
+
+# --- build_dataset: contents --------------------------------------------------------------
+
+def test_dataset_shapes_and_counts(small):
+    X, Y = small
+    assert X.shape == (len(small), 22)
+    assert Y.shape == (len(small), 5)
+    assert small.n_sampled == 400
+    assert len(small) + small.n_excluded == 400
+    assert 0 < small.n_excluded < 400 // 2   # some figure-eights/loops exist, but not most
+    assert np.isfinite(X).all() and np.isfinite(Y).all()
+
+
+def test_dataset_m_sets_the_width():
+    X, Y = dataset.build_dataset(60, m=5, seed=3, cache=False)
+    assert X.shape[1] == 10 and Y.shape[1] == 5
+
+
+def test_every_dataset_row_is_a_crank_rocker_within_the_papers_ranges(small):
+    _, Y = small
+    for row in Y:
+        assert is_crank_rocker(FourBar.from_params(row))
+    assert crank_turns_fully(Y).all()
+    assert (Y[:, :4] >= 1).all() and (Y[:, :4] <= 5).all()          # Eq 2
+    assert (Y[:, 4] >= 0).all() and (Y[:, 4] <= 2 * np.pi).all()
+
+
+def test_dataset_rows_are_descriptors_of_their_linkages(small):
+    """Independent recomputation, one linkage at a time through the public API."""
+    X, Y = small
+    for i in (0, 1, len(Y) // 2, len(Y) - 1):
+        curve = coupler_curve(FourBar.from_params(Y[i]), n_points=360)
+        np.testing.assert_allclose(X[i], fourier_descriptors(curve), rtol=0, atol=1e-12)
+        assert abs(turning_number(curve)) == 1
+
+
+def test_excluded_linkages_are_exactly_the_non_simple_ones():
+    """Re-draw the same linkages from the same seed and classify each one separately."""
+    n = 150
+    ds = dataset.build_dataset(n, seed=5, cache=False)
+    params = sample_crank_rockers(n, seed=np.random.default_rng(5))
+    simple = np.array([abs(turning_number(coupler_curve(FourBar.from_params(p)))) == 1 for p in params])
+    np.testing.assert_array_equal(ds.Y, params[simple])
+    assert ds.n_excluded == int((~simple).sum())
+
+
+def test_dataset_is_deterministic_by_seed():
+    a = dataset.build_dataset(120, seed=4, cache=False)
+    b = dataset.build_dataset(120, seed=4, cache=False)
+    c = dataset.build_dataset(120, seed=5, cache=False)
+    np.testing.assert_array_equal(a.X, b.X)
+    np.testing.assert_array_equal(a.Y, b.Y)
+    assert a.n_excluded == b.n_excluded
+    assert not np.array_equal(a.Y[:10], c.Y[:10])
+
+
+def test_atlas_uses_the_wider_atlas_ranges():
+    atlas = dataset.build_atlas(300, seed=1, cache=False, chunk_size=128)
+    X, Y = atlas
+    assert X.shape == (len(atlas), 22) and Y.shape == (len(atlas), 5)
+    assert len(atlas) + atlas.n_excluded == 300
+    assert crank_turns_fully(Y).all()
+    lo, hi = dataset.ATLAS_RANGES["r5_range"]
+    assert (Y[:, 3] >= lo).all() and (Y[:, 3] <= hi).all()
+    assert Y[:, :3].max() > 5          # beyond the paper's Eq 2 box
+    assert Y[:, 3].min() < 1
+
+
+def test_empty_dataset():
+    ds = dataset.build_dataset(0, seed=0, cache=False)
+    assert ds.X.shape == (0, 22) and ds.Y.shape == (0, 5) and ds.n_excluded == 0
+
+
+# --- linkage_descriptors ---------------------------------------------------------------------
+
+def test_linkage_descriptors_threads_and_chunks_agree():
+    params = sample_crank_rockers(230, seed=2)
+    params[::7, 1] = 0.3                     # some rows that do not assemble
+    one, mask1 = dataset.linkage_descriptors(params, n_jobs=1)
+    two, mask2 = dataset.linkage_descriptors(params, n_jobs=2, chunk_size=37)
+    ser, mask3 = dataset.linkage_descriptors(params, n_jobs=1, chunk_size=50)
+    big, mask4 = dataset.linkage_descriptors(params, n_jobs=2, chunk_size=10_000)
+    for d, m in ((two, mask2), (ser, mask3), (big, mask4)):
+        np.testing.assert_array_equal(d, one)       # NaN rows compare equal too
+        np.testing.assert_array_equal(m, mask1)
+    assert not mask1[::7].any()
+    assert np.isnan(one[~mask1]).all() and np.isfinite(one[mask1]).all()
+    assert one.shape == (230, 22)
+
+
+def test_linkage_descriptors_of_no_linkages():
+    d, mask = dataset.linkage_descriptors(np.empty((0, 5)), m=4)
+    assert d.shape == (0, 8) and mask.shape == (0,)
+
+
+# --- the cache ---------------------------------------------------------------------------------
+
+def test_cache_dir_follows_the_environment(cache):
+    assert dataset.cache_dir() == cache
+
+
+def test_cache_dir_is_created(tmp_path, monkeypatch):
+    target = tmp_path / "a" / "b"
+    monkeypatch.setenv("LINKAGE_LAB_CACHE", str(target))
+    assert dataset.cache_dir() == target and target.is_dir()
+
+
+def test_cache_hit_returns_equal_arrays_without_recomputing(cache, monkeypatch):
+    first = dataset.build_dataset(150, seed=3)
+    files = list(cache.glob("dataset-*.npz"))
+    assert len(files) == 1
+
+    def no_recomputation(*args, **kwargs):
+        raise AssertionError("the cached dataset was recomputed")
+
+    monkeypatch.setattr(dataset, "linkage_descriptors", no_recomputation)
+    second = dataset.build_dataset(150, seed=3)
+    np.testing.assert_array_equal(second.X, first.X)
+    np.testing.assert_array_equal(second.Y, first.Y)
+    assert (second.n_sampled, second.n_excluded) == (first.n_sampled, first.n_excluded)
+    # and a computation is really what the patch would catch
+    with pytest.raises(AssertionError, match="recomputed"):
+        dataset.build_dataset(151, seed=3)
+
+
+def test_cache_false_neither_reads_nor_writes(cache):
+    dataset.build_dataset(80, seed=1, cache=False)
+    assert list(cache.iterdir()) == []
+
+
+def test_cache_key_changes_with_every_argument(cache, monkeypatch):
+    dataset.build_dataset(80, seed=1)
+    dataset.build_dataset(81, seed=1)
+    dataset.build_dataset(80, seed=2)
+    dataset.build_dataset(80, seed=1, m=6)
+    dataset.build_dataset(80, seed=1, n_points=200)
+    dataset.build_atlas(80, seed=1)
+    dataset.build_atlas(80, seed=1, ranges={**dataset.ATLAS_RANGES, "r5_range": (1.0, 2.0)})
+    assert len(list(cache.glob("*.npz"))) == 7
+    monkeypatch.setattr(linkage_lab, "__version__", "999.0")
+    dataset.build_dataset(80, seed=1)
+    assert len(list(cache.glob("*.npz"))) == 8
+
+
+def test_cached_and_fresh_builds_agree(cache):
+    cached = dataset.build_dataset(90, seed=8)
+    again = dataset.build_dataset(90, seed=8)
+    fresh = dataset.build_dataset(90, seed=8, cache=False)
+    np.testing.assert_array_equal(again.X, fresh.X)
+    np.testing.assert_array_equal(cached.Y, fresh.Y)
+
+
+def test_corrupt_cache_is_rebuilt_with_a_warning(cache):
+    original = dataset.build_dataset(100, seed=6)
+    (path,) = cache.glob("dataset-*.npz")
+    path.write_bytes(b"this is not an npz file")
+    with pytest.warns(RuntimeWarning, match="corrupt"):
+        rebuilt = dataset.build_dataset(100, seed=6)
+    np.testing.assert_array_equal(rebuilt.X, original.X)
+    np.testing.assert_array_equal(rebuilt.Y, original.Y)
+    with np.load(path) as data:                      # the file was rewritten and is valid
+        np.testing.assert_array_equal(data["Y"], original.Y)
+
+
+def test_truncated_cache_is_rebuilt_with_a_warning(cache):
+    original = dataset.build_atlas(100, seed=6)
+    (path,) = cache.glob("atlas-*.npz")
+    path.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
+    with pytest.warns(RuntimeWarning, match=str(path.name)):
+        rebuilt = dataset.build_atlas(100, seed=6)
+    np.testing.assert_array_equal(rebuilt.X, original.X)
+
+
+def test_write_leaves_no_temporary_files(cache):
+    dataset.build_dataset(70, seed=2)
+    dataset.build_atlas(70, seed=2)
+    names = sorted(p.name for p in cache.iterdir())
+    assert len(names) == 2 and all(n.endswith(".npz") for n in names), names
+
+
+def test_failed_write_leaves_neither_file_nor_temporary(cache, monkeypatch):
+    def disk_full(*args, **kwargs):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(np, "savez", disk_full)
+    with pytest.raises(OSError, match="No space"):
+        dataset.build_dataset(60, seed=2)
+    assert list(cache.iterdir()) == []
+
+
+# --- held-out targets ------------------------------------------------------------------------
+
+def _distance_to_coupler_curve(placed, z, n_grid=4096):
+    """Distance from z to the placed linkage's coupler curve: nearest grid angle, then a
+    Gauss-Newton solve of P(t) = z for the crank angle t (quadratic convergence near the curve)."""
+    t = 2 * np.pi * np.arange(n_grid) / n_grid
+    t0 = t[np.argmin(np.abs(placed.coupler_curve(angles=t) - z))]
+
+    def gap(s):
+        d = placed.coupler_curve(angles=s)[0] - z
+        return [d.real, d.imag]
+
+    fit = optimize.least_squares(gap, [t0], xtol=1e-15, ftol=1e-15, gtol=1e-15)
+    return float(np.hypot(*fit.fun))
+
+
+@pytest.fixture(scope="module")
+def targets():
+    return dataset.heldout_targets(12, seed=31)
+
+
+def test_heldout_points_lie_on_the_generating_linkage(targets):
+    for points, placed in targets:
+        scale = rms_radius(points)
+        exact = [_distance_to_coupler_curve(placed, z) for z in points[:: max(1, len(points) // 10)]]
+        assert max(exact) < 1e-9 * scale
+        dense = placed.coupler_curve(20_000)     # chord sagitta ~1e-7 of the radius
+        assert rms_point_error(points, dense) < 1e-6 * scale
+        # the check can fail: the curve of a slightly different linkage misses the points
+        other = type(placed)(placed.O2, placed.O4, placed.r2, placed.r3 * 1.001, placed.r4,
+                             placed.r5, placed.theta_c, placed.branch)
+        assert rms_point_error(points, other.coupler_curve(20_000)) > 1e-5 * scale
+
+
+def test_heldout_counts_simple_curves_and_crank_rockers(targets):
+    assert len(targets) == 12
+    for points, placed in targets:
+        assert np.iscomplexobj(points) and points.ndim == 1
+        assert 40 <= len(points) <= 200
+        assert is_crank_rocker(placed)
+        dense = placed.coupler_curve(720)
+        assert abs(turning_number(dense)) == 1 and is_simple_curve(dense)
+        fb = placed.to_fourbar()                          # the paper's Eq 2 box
+        assert np.all((fb.params[:4] >= 1 - 1e-9) & (fb.params[:4] <= 5 + 1e-9))
+    assert len({len(p) for p, _ in targets}) > 3           # irregular counts
+    assert {placed.branch for _, placed in targets} == {-1, 1}   # mirrored at random
+
+
+def test_heldout_targets_are_deterministic_and_respect_n_points():
+    a = dataset.heldout_targets(3, seed=5, n_points=(10, 12))
+    b = dataset.heldout_targets(3, seed=5, n_points=(10, 12))
+    c = dataset.heldout_targets(3, seed=6, n_points=(10, 12))
+    for (pa, la), (pb, lb) in zip(a, b):
+        np.testing.assert_array_equal(pa, pb)
+        assert la == lb
+        assert 10 <= len(pa) <= 12
+    assert a[0][1] != c[0][1]
+
+
+def test_heldout_targets_are_unseen_linkages(targets):
+    """Different seeds from training: no target linkage is in a training set of the default seed."""
+    _, Y = dataset.build_dataset(500, seed=0, cache=False)
+    for _, placed in targets:
+        p = placed.to_fourbar().params
+        assert np.min(np.abs(Y[:, :4] - p[:4]).max(axis=1)) > 1e-6
