@@ -39,7 +39,7 @@ __all__ = [
 ]
 
 LINK_COLOR = "0.15"
-COUPLER_FILL = "#f4a261"
+COUPLER_FILL = "#9aa9b8"
 GROUND_COLOR = "0.35"
 
 
@@ -111,7 +111,7 @@ def _draw_ground(ax, O2, O4, size, alpha=1.0):
         ax.add_patch(Polygon(np.column_stack(_xy(base)), closed=True, facecolor="none",
                              edgecolor=GROUND_COLOR, hatch="////", lw=0, alpha=alpha, zorder=1,
                              gid="pivots"))
-    ax.plot(*_xy([O2, O4]), ls="none", marker="o", ms=6, mfc="white", mec=LINK_COLOR, mew=1.5,
+    ax.plot(*_xy([O2, O4]), ls="none", marker="o", ms=6, color=LINK_COLOR, mfc="white", mew=1.5,
             alpha=alpha, zorder=6, gid="pivots")
 
 
@@ -132,14 +132,14 @@ class _LinkageArtists:
         self.rocker, = ax.plot(nan2, nan2, color=LINK_COLOR, lw=lw, alpha=alpha,
                                solid_capstyle="round", zorder=4, gid="rocker")
         self.coupler = Polygon(np.zeros((3, 2)), closed=True, facecolor=COUPLER_FILL,
-                               alpha=0.25 if light else 0.45, edgecolor=LINK_COLOR,
+                               alpha=0.3 if light else 0.5, edgecolor=LINK_COLOR,
                                lw=lw * 0.6, zorder=3, gid="coupler")
         ax.add_patch(self.coupler)
         self.joints, = ax.plot(nan2, nan2, ls="none", marker="o", ms=4 if light else 6,
-                               mfc="white", mec=LINK_COLOR, mew=1.2, alpha=alpha, zorder=6,
+                               color=LINK_COLOR, mfc="white", mew=1.2, alpha=alpha, zorder=6,
                                gid="joints")
         self.tracer, = ax.plot([np.nan], [np.nan], ls="none", marker="o", ms=6 if light else 10,
-                               mfc=curve_color, mec="white", mew=1.5, zorder=7, gid="tracer")
+                               color=curve_color, mec="white", mew=1.5, zorder=7, gid="tracer")
         self.message = ax.text(0.02, 0.98, "", transform=ax.transAxes, va="top", ha="left",
                                fontsize=9, color="firebrick", zorder=9, gid="message",
                                bbox=dict(facecolor="white", edgecolor="none", alpha=0.8, pad=2))
@@ -567,7 +567,7 @@ def plot_gallery(params_or_linkages, ncols=4, n_points=360, axes=None):
 
         ncols = max(1, min(int(ncols), n))
         nrows = math.ceil(n / ncols)
-        _, axes = plt.subplots(nrows, ncols, figsize=(2.9 * ncols, 2.9 * nrows + 0.3),
+        _, axes = plt.subplots(nrows, ncols, figsize=(2.6 * ncols, 2.6 * nrows + 0.4),
                                layout="constrained", squeeze=False)
     axes = np.asarray(axes, dtype=object).ravel()
     if axes.size < n:

@@ -105,6 +105,18 @@ def test_draw_linkage_without_curve_and_with_label():
     assert [t.get_text() for t in ax.get_legend().get_texts()] == ["example 2"]
 
 
+def test_draw_linkage_takes_one_colour_from_the_cycle():
+    fig, ax = plt.subplots()
+    draw_linkage(EXAMPLE_1, ax=ax, label="branch -1")
+    draw_linkage(FourBar(*EXAMPLE_1.params, branch=1), ax=ax, label="branch +1")
+    curves = [a for a in ax.get_lines() if a.get_gid() == "coupler_curve"]
+    tracers = [a for a in ax.get_lines() if a.get_gid() == "tracer"]
+    assert [c.get_color() for c in curves] == ["C0", "C1"] or [
+        matplotlib.colors.to_hex(c.get_color()) for c in curves] == ["#1f77b4", "#ff7f0e"]
+    for curve, tracer in zip(curves, tracers):   # each tracer point in its curve's colour
+        assert matplotlib.colors.same_color(tracer.get_markerfacecolor(), curve.get_color())
+
+
 def test_draw_linkage_placed_four_bar():
     placed = EXAMPLE_1.placed(translation=5 - 2j, rotation=0.7, scale=3.0, mirror=True)
     ax = draw_linkage(placed, crank_angle=2.0, n_points=90)
@@ -141,7 +153,7 @@ def test_draw_linkage_rejects_non_linkages():
         draw_linkage([3, 3, 2.5, 1, 5])
 
 
-@settings(max_examples=25, deadline=None)
+@settings(deadline=None)   # the example count comes from the hypothesis profile
 @given(seed=st.integers(0, 2**32 - 1), angle=st.floats(0, 2 * np.pi))
 def test_drawn_links_keep_their_lengths(seed, angle):
     fb = FourBar.from_params(sample_crank_rockers(1, seed=seed)[0])
