@@ -222,7 +222,9 @@ def heldout_targets(n, seed=2024, n_points=(40, 200), ranges=None):
     """Test targets: coupler curves of fresh random crank-rockers, placed and mirrored at random
     and given as 40-200 irregularly spaced points (random crank angles).
 
-    Only linkages with simple coupler curves are kept (the method's domain).
+    Only linkages with simple coupler curves are kept (the method's domain): turning number
+    +-1 and, on a 720-point curve, no crossing sides (about 1 curve in 200 with turning number
+    +-1 still crosses itself twice).
 
     Parameters
     ----------
@@ -238,7 +240,8 @@ def heldout_targets(n, seed=2024, n_points=(40, 200), ranges=None):
     list of (points, PlacedFourBar)
         ``points`` complex of shape (k,); the placed generating linkage.
     """
-    from .kinematics import FourBar
+    from .curves import is_simple_curve
+    from .kinematics import FourBar, coupler_curve
 
     rng = np.random.default_rng(seed)
     ranges = dict(PAPER_RANGES if ranges is None else ranges)
@@ -246,7 +249,11 @@ def heldout_targets(n, seed=2024, n_points=(40, 200), ranges=None):
     while len(targets) < n:
         params = sample_crank_rockers(4 * (n - len(targets)), seed=rng, **ranges)
         _, simple = linkage_descriptors(params, n_jobs=1)
-        for p in params[simple][: n - len(targets)]:
+        for p in params[simple]:
+            if len(targets) == n:
+                break
+            if not is_simple_curve(coupler_curve(FourBar.from_params(p), 720)):
+                continue
             placed = FourBar.from_params(p).placed(
                 translation=complex(*rng.uniform(-50, 50, 2)), rotation=rng.uniform(0, 2 * np.pi),
                 scale=10 ** rng.uniform(-1, 2), mirror=bool(rng.integers(2)))
