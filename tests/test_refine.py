@@ -1,0 +1,209 @@
+"""Tests of linkage_lab.refine: crank-rocker repair, descriptor and point refinement."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from linkage_lab import (FourBar, PlacedFourBar, coupler_curve, crank_turns_fully, fourier_descriptors,
+                         UnassemblableError, is_crank_rocker, rms_point_error, sample_crank_rockers,
+                         shape_distance)
+from linkage_lab.refine import (RefineResult, is_crank_rocker_params, nearest_crank_angles,
+                                refine_descriptors, refine_points, repair_crank_rocker)
+
+#: The paper's Table 2, example 1, input four-bar.
+EXAMPLE1 = FourBar(2.9587, 3.4723, 3.5771, 3.3454, 3.3771)
+
+length = st.floats(1e-3, 50.0, allow_nan=False)
+angle = st.floats(-10.0, 10.0, allow_nan=False)
+five = st.tuples(length, length, length, length, angle)
+
+
+def rms(x):
+    return float(np.sqrt(np.mean(np.square(x))))
+
+
+def descriptors_of(params, n_points=180):
+    return fourier_descriptors(coupler_curve(FourBar.from_params(params), n_points))
+
+
+# --- is_crank_rocker_params -----------------------------------------------------------------------
+
+def test_is_crank_rocker_params_agrees_with_grashof_type():
+    rng = np.random.default_rng(0)
+    P = np.column_stack([rng.uniform(0.2, 6, (3000, 3)), rng.uniform(0.1, 3, 3000), rng.uniform(0, 6, 3000)])
+    vectorised = is_crank_rocker_params(P)
+    one_by_one = np.array([is_crank_rocker(FourBar.from_params(p)) for p in P])
+    np.testing.assert_array_equal(vectorised, one_by_one)
+    assert 100 < vectorised.sum() < 2900            # both kinds are well represented
+
+
+def test_is_crank_rocker_params_margin_is_stricter():
+    P = sample_crank_rockers(2000, seed=1)
+    assert is_crank_rocker_params(P).all()
+    strict = is_crank_rocker_params(P, margin=0.05)
+    assert 0 < (~strict).sum() < len(P)
+    assert not is_crank_rocker_params([1.0, 3.0, 3.0, 1.0, 0.0])        # r1 equals the crank
+    assert not is_crank_rocker_params([3.0, 1.5, 4.0, 1.0, 0.0])        # crank cannot turn
+
+
+# --- repair_crank_rocker ------------------------------------------------------------------------------
+
+@given(five)
+@settings(max_examples=60)
+def test_repair_always_returns_a_crank_rocker(params):
+    p = repair_crank_rocker(params)
+    assert p.shape == (5,)
+    assert crank_turns_fully(p)
+    assert is_crank_rocker(FourBar.from_params(p))
+    assert is_crank_rocker_params(p)
+    assert p[4] == params[4]                              # theta_c untouched
+    assert p[3] == max(params[3], 1e-2)                   # r5 only lifted to its floor
+    coupler_curve(FourBar.from_params(p), 36)             # and it assembles everywhere
+
+
+def test_repair_leaves_a_crank_rocker_unchanged():
+    P = sample_crank_rockers(3000, seed=2)
+    clear = P[is_crank_rocker_params(P, margin=0.01)]     # off the repair's 1e-2 safety margin
+    assert len(clear) > 2500
+    for p in clear:
+        np.testing.assert_array_equal(repair_crank_rocker(p), p)
+    np.testing.assert_array_equal(repair_crank_rocker(EXAMPLE1.params), EXAMPLE1.params)
+
+
+def test_repair_does_not_modify_its_argument():
+    p = np.array([0.5, 0.5, 9.0, 1.0, 2.0])
+    repair_crank_rocker(p)
+    np.testing.assert_array_equal(p, [0.5, 0.5, 9.0, 1.0, 2.0])
+
+
+def test_repair_by_hand():
+    # r3 + r4 = 4 cannot reach r1 + r2 = 5.01 + ...: both are stretched by the same factor
+    p = repair_crank_rocker([4.0, 2.0, 2.0, 1.0, 0.5])
+    assert p[0] == 4.0 and p[1] == pytest.approx(p[2]) and p[1] + p[2] == pytest.approx(5.01)
+    # |r3 - r4| = 4 is more than r1 - r2 = 1: both are moved to the middle, the sum kept
+    p = repair_crank_rocker([2.0, 1.5, 5.5, 1.0, 0.5])
+    assert p[1] + p[2] == pytest.approx(7.0)
+    assert abs(p[1] - p[2]) == pytest.approx(1.0 - 0.01)
+
+
+# --- refine_descriptors -------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("objective", ["paper", "shape"])
+def test_refine_descriptors_recovers_a_coupler_curve(objective):
+    target = descriptors_of(EXAMPLE1.params)
+    start = EXAMPLE1.params * np.array([1.03, 0.97, 1.02, 1.04, 1.01])
+    start_residual = rms(descriptors_of(start) - target)
+    result = refine_descriptors(start, target, objective=objective)
+    assert isinstance(result, RefineResult) and result.nfev > 0
+    assert is_crank_rocker(result.linkage) and result.linkage.branch == -1
+    final_residual = rms(descriptors_of(result.linkage.params) - target)
+    assert final_residual < start_residual / 100
+    assert result.cost < 1e-6
+    assert result.cost == pytest.approx(final_residual, abs=1e-9)   # the cost is what it says
+    shape = shape_distance(coupler_curve(result.linkage), coupler_curve(EXAMPLE1))
+    assert shape < 1e-5
+
+
+def test_table2_optimised_four_bar_is_a_near_fixed_point(table2_example1):
+    """The paper's optimised four-bar has nearly the input's descriptors; refinement from it
+    cannot make the residual worse."""
+    given_input, optimised = table2_example1
+    target = descriptors_of(given_input)
+    before = rms(descriptors_of(optimised) - target)
+    result = refine_descriptors(optimised, target, max_nfev=15)
+    assert result.cost <= before + 1e-12
+
+
+@given(five)
+@settings(max_examples=15)
+def test_refine_descriptors_never_raises_from_any_start(params):
+    target = descriptors_of(EXAMPLE1.params)
+    result = refine_descriptors(params, target, max_nfev=4)
+    assert is_crank_rocker(result.linkage)
+    assert np.isfinite(result.cost)
+    coupler_curve(result.linkage, 36)
+
+
+def test_refine_descriptors_from_an_unassemblable_start():
+    start = [1.0, 1.0, 5.0, 1.0, 0.0]                    # the crank cannot turn at all
+    with pytest.raises(UnassemblableError, match="cannot be assembled"):
+        coupler_curve(FourBar.from_params(start))
+    target = descriptors_of(EXAMPLE1.params)
+    result = refine_descriptors(start, target, max_nfev=20)
+    assert is_crank_rocker(result.linkage)
+    assert result.cost < rms(target)                       # closer than the empty descriptor
+
+
+def test_refine_descriptors_rejects_an_unknown_objective():
+    with pytest.raises(ValueError, match="objective.*'bogus'"):
+        refine_descriptors(EXAMPLE1.params, np.zeros(22), objective="bogus")
+
+
+# --- refine_points ---------------------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def placed_target():
+    placed = EXAMPLE1.placed(translation=3 + 4j, rotation=0.8, scale=2.5, mirror=True)
+    rng = np.random.default_rng(0)
+    angles = np.sort(rng.uniform(0, 2 * np.pi, 50))
+    return placed, angles, placed.coupler_curve(angles=angles)
+
+
+def perturbed(placed, k=0.01):
+    return PlacedFourBar(placed.O2 + 2 * k, placed.O4 - 3j * k, placed.r2 * (1 + k), placed.r3 * (1 - k),
+                         placed.r4 * (1 + k), placed.r5 * (1 + k), placed.theta_c + 2 * k, placed.branch)
+
+
+def test_refine_points_fits_the_true_curve(placed_target):
+    placed, _, points = placed_target
+    start = perturbed(placed)
+    start_error = rms_point_error(points, start.coupler_curve(20_000))
+    result = refine_points(start, points)
+    assert isinstance(result.linkage, PlacedFourBar)
+    assert is_crank_rocker(result.linkage) and result.linkage.branch == placed.branch
+    scale = placed.r2
+    assert result.cost < 1e-6 * scale
+    fitted_error = rms_point_error(points, result.linkage.coupler_curve(20_000))
+    assert fitted_error < 1e-6 * scale < start_error / 1000
+    # the cost is at angles the fit chose; the distance to the whole curve cannot exceed it
+    assert fitted_error <= result.cost + 1e-7 * scale
+
+
+def test_refine_points_with_given_angles(placed_target):
+    placed, angles, points = placed_target
+    result = refine_points(perturbed(placed, 0.003), points, angles=angles + 0.01, max_nfev=40)
+    assert result.cost < 1e-6 * placed.r2
+    assert is_crank_rocker(result.linkage)
+
+
+def test_refine_points_keeps_a_crank_rocker_when_pulled_away():
+    """Points of an ellipse far wider than the linkage can trace: the fit must still end on
+    a crank-rocker (the start itself if nothing better is found), with a finite cost."""
+    start = EXAMPLE1.placed(translation=-1 - 1j, scale=0.5)
+    t = np.linspace(0, 2 * np.pi, 30, endpoint=False)
+    points = 40 * np.cos(t) + 1j * np.sin(t)
+    result = refine_points(start, points, max_nfev=30)
+    assert is_crank_rocker(result.linkage)
+    assert np.isfinite(result.cost)
+    assert rms_point_error(points, result.linkage.coupler_curve(2000)) <= result.cost + 1e-9
+
+
+# --- nearest_crank_angles ----------------------------------------------------------------------------
+
+def test_nearest_crank_angles_on_grid_points_are_exact(placed_target):
+    placed, _, _ = placed_target
+    grid = 2 * np.pi * np.arange(720) / 720
+    pick = grid[::37]
+    np.testing.assert_array_equal(nearest_crank_angles(placed, placed.coupler_curve(angles=pick)), pick)
+
+
+def test_nearest_crank_angles_are_within_one_step(placed_target):
+    placed, angles, points = placed_target
+    found = nearest_crank_angles(placed, points, n_samples=360)
+    assert found.shape == angles.shape
+    assert np.all((found >= 0) & (found < 2 * np.pi))
+    gap = np.abs(np.angle(np.exp(1j * (found - angles))))
+    assert gap.max() <= 2 * np.pi / 360
+    # and real points as an (N, 2)-like complex input of any shape
+    assert nearest_crank_angles(placed, points.reshape(5, 10)).shape == (50,)
