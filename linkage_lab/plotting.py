@@ -489,8 +489,9 @@ def animate_linkage(linkage, n_frames=60, ax=None, interval=50):
     >>> anim = animate_linkage(FourBar(3, 3, 2.5, 1, 5), n_frames=4)
     >>> anim.crank_angles.round(3).tolist()
     [0.0, 1.571, 3.142, 4.712]
-    >>> _ = anim.show_frame(1)
-    >>> anim._draw_was_started = True   # not rendered in this example: silence the warning
+    >>> html = anim.to_jshtml()         # what a notebook shows with IPython.display.HTML
+    >>> html.count("data:image/png")
+    4
     >>> plt.close(anim.ax.figure)
     """
     _check_linkage(linkage)
@@ -530,6 +531,7 @@ def plot_gallery(params_or_linkages, ncols=4, n_points=360, axes=None):
     params_or_linkages : array_like of shape (N, 5), or sequence of FourBar / PlacedFourBar
         Rows ``(r1, r3, r4, r5, theta_c)`` (branch -1) or linkages.
     ncols : int, default 4
+        Columns of the new figure (ignored when ``axes`` is given).
     n_points : int, default 360
         Points on each coupler curve.
     axes : array of matplotlib Axes, optional

@@ -1,6 +1,6 @@
 """Tests of linkage_lab.plotting: the plotted data, not the pixels (Agg backend)."""
 
-import importlib
+import importlib.util
 
 import matplotlib
 
@@ -23,7 +23,6 @@ from linkage_lab import (  # noqa: E402
     joint_positions,
     sample_crank_rockers,
 )
-from linkage_lab import plotting  # noqa: E402
 from linkage_lab.plotting import (  # noqa: E402
     animate_linkage,
     draw_linkage,
@@ -323,6 +322,18 @@ def test_gallery_of_linkages_on_given_axes_including_unassemblable():
 # module hygiene -------------------------------------------------------------------------
 
 def test_import_leaves_rcparams_alone():
+    # execute a fresh copy of the module (under another name, so linkage_lab.plotting is untouched)
+    import linkage_lab.plotting
+
+    spec = importlib.util.spec_from_file_location("linkage_lab._plotting_import_check",
+                                                  linkage_lab.plotting.__file__)
     before = dict(matplotlib.rcParams)
-    importlib.reload(plotting)
+    spec.loader.exec_module(importlib.util.module_from_spec(spec))
     assert dict(matplotlib.rcParams) == before
+
+
+def test_nan_descriptor_rows_draw_empty_bars():
+    d = np.vstack([np.full(22, np.nan), fourier_descriptors(coupler_curve(EXAMPLE_1))])
+    ax = plot_descriptors(d)
+    assert np.isnan([b.get_height() for b in ax.containers[0]]).all()
+    ax.figure.canvas.draw()
