@@ -146,10 +146,10 @@ class _LinkageArtists:
         self.labels = {}
         if annotate:
             for name, where in (("O2", self.O2), ("O4", self.O4)):
-                ax.annotate(f"$O_{name[1]}$", _xy(where), xytext=(6, -14),
+                ax.annotate(name.replace("2", "\u2082").replace("4", "\u2084"), _xy(where), xytext=(6, -14),
                             textcoords="offset points", fontsize=10, color=LINK_COLOR)
             for name in ("A", "B", "P"):
-                self.labels[name] = ax.annotate(f"${name}$", (0.0, 0.0), xytext=(6, 6),
+                self.labels[name] = ax.annotate(name, (0.0, 0.0), xytext=(6, 6),
                                                 textcoords="offset points", fontsize=10,
                                                 color=curve_color if name == "P" else LINK_COLOR,
                                                 zorder=8)
@@ -519,8 +519,9 @@ def _as_linkages(params_or_linkages):
 def _dimensions_title(linkage):
     fb = linkage.to_fourbar() if isinstance(linkage, PlacedFourBar) else linkage
     branch = "" if fb.branch == -1 else ", branch +1"
-    return (f"$r_1$={fb.r1:.2f} $r_3$={fb.r3:.2f} $r_4$={fb.r4:.2f}\n"
-            f"$r_5$={fb.r5:.2f} $\\theta_c$={fb.theta_c:.2f}{branch}")
+    # plain text with unicode subscripts: mathtext is slow to lay out in many small panels
+    return (f"r\u2081={fb.r1:.2f}  r\u2083={fb.r3:.2f}  r\u2084={fb.r4:.2f}\n"
+            f"r\u2085={fb.r5:.2f}  \u03b8c={fb.theta_c:.2f}{branch}")
 
 
 def plot_gallery(params_or_linkages, ncols=4, n_points=360, axes=None):
