@@ -19,7 +19,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy import optimize
-from scipy.sparse import lil_matrix
 
 from .descriptors import fourier_descriptors
 from .kinematics import FourBar, PlacedFourBar, coupler_curves, coupler_points, crank_turns_fully
@@ -161,11 +160,30 @@ def refine_descriptors(params, target_descriptors, objective="paper", m=11, n_po
 
 
 def _unpack(x):
-    return complex(x[0], x[1]), complex(x[2], x[3]), x[4], x[5], x[6], x[7], x[8]
+    """(O2, O4, r2, r3, r4, r5, theta_c) from the search vector; lengths are searched as logs."""
+    x = np.asarray(x)
+    r2, r3, r4, r5 = np.exp(x[4:8])
+    return complex(x[0], x[1]), complex(x[2], x[3]), r2, r3, r4, r5, x[8]
 
 
-def refine_points(placed, points, angles=None, max_nfev=60, penalty=100.0):
+def _point_residuals(x, z, branch, penalty, scale):
+    """Residuals of :func:`refine_points` for rows of search vectors ``x`` (K, 9 + N)."""
+    col = (slice(None), None)
+    O2, O4 = (x[:, 0] + 1j * x[:, 1])[col], (x[:, 2] + 1j * x[:, 3])[col]
+    r2, r3, r4, r5 = (np.exp(x[:, k])[col] for k in range(4, 8))
+    P = coupler_points(O2, O4, r2, r3, r4, r5, x[:, 8][col], branch, x[:, 9:], clip=True)
+    gap = P - z
+    hinge = np.maximum(_violations(np.abs(O4 - O2)[:, 0], r2[:, 0], r3[:, 0], r4[:, 0]), 0) / scale
+    return np.concatenate([gap.real, gap.imag, penalty * hinge], axis=1)
+
+
+def refine_points(placed, points, angles=None, max_nfev=100, penalty=100.0):
     """Fit a placed four-bar to target points, each point with its own free crank angle.
+
+    The unknowns are the pivots O2 and O4, the logarithms of r2..r5 (so lengths stay
+    positive), theta_c, and one crank angle per point; Levenberg-Marquardt (MINPACK) with a
+    Jacobian from one batched evaluation of all forward steps (the angle columns together,
+    since each residual sees only its own angle).
 
     Parameters
     ----------
@@ -174,7 +192,7 @@ def refine_points(placed, points, angles=None, max_nfev=60, penalty=100.0):
     points : complex ndarray of shape (N,)
     angles : ndarray of shape (N,), optional
         Start crank angles; by default the angle of the nearest point of the placed curve.
-    max_nfev : int, default 60
+    max_nfev : int, default 100
     penalty : float, default 100
         Weight of the hinge penalties that keep the linkage a crank-rocker.
 
@@ -188,28 +206,32 @@ def refine_points(placed, points, angles=None, max_nfev=60, penalty=100.0):
     N = z.size
     if angles is None:
         angles = nearest_crank_angles(placed, z)
-    branch = placed.branch
-    scale = placed.r2
+    args = (z, placed.branch, penalty, placed.r2)
+    x0 = np.concatenate([[placed.O2.real, placed.O2.imag, placed.O4.real, placed.O4.imag],
+                         np.log([placed.r2, placed.r3, placed.r4, placed.r5]), [placed.theta_c], angles])
+    h = 1e-7
+    rows = np.arange(N)
 
     def residuals(x):
-        O2, O4, r2, r3, r4, r5, theta_c = _unpack(x)
-        P = coupler_points(O2, O4, r2, r3, r4, r5, theta_c, branch, x[9:], clip=True)
-        gap = P - z
-        hinge = np.maximum(_violations(abs(O4 - O2), r2, r3, r4), 0) / scale
-        return np.concatenate([gap.real, gap.imag, penalty * hinge])
+        return _point_residuals(x[None], *args)[0]
 
-    sparsity = lil_matrix((2 * N + 5, 9 + N), dtype=int)
-    sparsity[:, :9] = 1
-    sparsity[np.arange(N), 9 + np.arange(N)] = 1
-    sparsity[N + np.arange(N), 9 + np.arange(N)] = 1
-    x0 = np.concatenate([[placed.O2.real, placed.O2.imag, placed.O4.real, placed.O4.imag,
-                          placed.r2, placed.r3, placed.r4, placed.r5, placed.theta_c], angles])
-    lower = np.full(x0.size, -np.inf)
-    lower[4:8] = 1e-9
-    fit = optimize.least_squares(residuals, x0, jac_sparsity=sparsity, bounds=(lower, np.inf),
-                                 max_nfev=max_nfev, x_scale="jac", method="trf")
-    candidate = PlacedFourBar(*_unpack(fit.x), branch=branch)
-    start_cost = float(np.sqrt(np.mean(np.abs(residuals(x0)[: 2 * N]) ** 2) * 2))
+    def jacobian(x):
+        steps = np.tile(x, (11, 1))
+        steps[np.arange(1, 10), np.arange(9)] += h   # one row per linkage number
+        steps[10, 9:] += h                            # and all the angles at once
+        r = _point_residuals(steps, *args)
+        diff = (r[1:] - r[0]) / h
+        J = np.zeros((r.shape[1], x.size))
+        J[:, :9] = diff[:9].T
+        J[rows, 9 + rows] = diff[9, :N]
+        J[N + rows, 9 + rows] = diff[9, N:2 * N]
+        return J
+
+    fit = optimize.least_squares(residuals, x0, jac=jacobian, method="lm", max_nfev=max_nfev,
+                                 x_scale="jac")
+    start_cost = float(np.sqrt(np.mean(residuals(x0)[: 2 * N] ** 2) * 2))
+    candidate_numbers = _unpack(fit.x)
+    candidate = PlacedFourBar(*candidate_numbers, branch=placed.branch)
     if not is_crank_rocker_params(candidate.to_fourbar().params, MARGIN / 2):
         return RefineResult(placed, start_cost, int(fit.nfev))
     cost = float(np.sqrt(np.mean(residuals(fit.x)[: 2 * N] ** 2) * 2))

@@ -29,7 +29,9 @@ from .curves import (as_curve, best_similarity, is_simple_curve, resample_by_arc
 from .descriptors import fourier_descriptors, turning_number
 from .errors import CurveError
 from .kinematics import FourBar, PlacedFourBar, coupler_curve, grashof_type
+from .dataset import ATLAS_RANGES
 from .refine import refine_descriptors, refine_points
+from .sampling import sample_crank_rockers
 
 __all__ = ["Synthesis", "synthesize", "place_fourbar", "prepare_target", "finish_synthesis", "MIN_POINTS"]
 
@@ -70,7 +72,7 @@ class Synthesis:
     timings : dict
         Seconds spent per stage and in total.
     n_starts : int
-        Starting four-bars tried.
+        Starting four-bars refined and placed (the search stops early once one is good).
     """
 
     method: str
@@ -190,21 +192,58 @@ def _point_error(placed, points, n_samples=1440):
     return rms_point_error(points, placed.coupler_curve(n_samples))
 
 
-def _starts(method, target, k, atlas, network):
+def _network_proposal(target, network):
     from .network import paper_network, predict_fourbars
-    from .retrieval import default_atlas
 
     net = paper_network() if network is None else network
-    proposal = predict_fourbars(net, target.descriptors)[0]
-    if method == "paper":
-        return proposal, [proposal]
+    return predict_fourbars(net, target.descriptors)[0]
+
+
+def _atlas_rounds(target, proposal, atlas, n_starts, max_starts, seed):
+    """Starts in rounds of growing size: the nearest atlas shapes and the network's proposal
+    first, then farther neighbours, then random crank-rockers (seeded) mixed in."""
+    from .retrieval import default_atlas
+
     atlas = default_atlas() if atlas is None else atlas
-    neighbours, _ = atlas.nearest(target.descriptors, k)
-    return proposal, [*neighbours, proposal]
+    neighbours, _ = atlas.nearest(target.descriptors, max_starts)
+    rounds = [[*neighbours[:n_starts], proposal]]
+    farther = neighbours[n_starts:]
+    split = len(farther) // 3
+    random = sample_crank_rockers(max(split, 1), seed=seed, **ATLAS_RANGES)
+    if split:
+        rounds.append(list(farther[:split]))
+    rounds.append([*farther[split:], *random])
+    return rounds
 
 
-def synthesize(points, method="atlas", seed=0, n_starts=12, n_fits=3, tol=1e-3,
-               fit_points=None, atlas=None, network=None):
+def _place_starts(starts, target, objective, n_curve, nfev, tol):
+    """Refine each start on descriptors and place it; sorted by point error, best first."""
+    tried = []
+    for params in starts:
+        refined = refine_descriptors(params, target.descriptors, objective, n_points=n_curve,
+                                     max_nfev=nfev).linkage
+        placed = place_fourbar(refined, target.curve)
+        tried.append((_point_error(placed, target.points), refined, placed))
+        if tried[-1][0] < tol:
+            break
+    return sorted(tried, key=lambda item: item[0])
+
+
+def _fit_best(tried, target, n_fits, tol):
+    """Fit the best few placed starts to the points; sorted by point error, best first."""
+    fitted = []
+    for error, refined, placed in tried[:n_fits]:
+        if error >= tol:
+            placed = refine_points(placed, target.points).linkage
+            error = _point_error(placed, target.points)
+        fitted.append((error, refined, placed))
+        if error < tol:
+            break
+    return sorted(fitted, key=lambda item: item[0])
+
+
+def synthesize(points, method="atlas", seed=0, n_starts=12, max_starts=96, n_fits=3, tol=1e-3,
+               widen_above=3e-3, fit_points=None, atlas=None, network=None):
     """Find a crank-rocker whose coupler point traces the given closed curve.
 
     Parameters
@@ -214,13 +253,19 @@ def synthesize(points, method="atlas", seed=0, n_starts=12, n_fits=3, tol=1e-3,
         curve or sparse, irregularly spaced points (which are made into a periodic spline).
     method : {"atlas", "paper"}, default "atlas"
     seed : int, default 0
-        Kept for reproducibility of any random choice (the pipelines are deterministic).
+        Seeds the random crank-rockers of the last search round (method "atlas").
     n_starts : int, default 12
-        Atlas neighbours tried (method "atlas"); the network's proposal is one more.
+        Atlas neighbours in the first round (method "atlas"); the network's proposal is one more.
+    max_starts : int, default 96
+        Atlas neighbours in all rounds together. A second and third round (farther neighbours,
+        then also random crank-rockers) run only while the best RMS point error is above
+        ``widen_above``.
     n_fits : int, default 3
-        Best starts (by point error after placement) that get the final fit to the points.
+        Best starts of a round (by point error after placement) that get the final fit.
     tol : float, default 1e-3
         Stop early once a start reaches this RMS point error (relative to the RMS radius).
+    widen_above : float, default 3e-3
+        Search another round while the best relative RMS point error is above this.
     fit_points : bool, optional
         Fit the placed linkage to the points at the end; default True for "atlas", False for
         "paper" (which then is the published pipeline plus placement only).
@@ -247,38 +292,32 @@ def synthesize(points, method="atlas", seed=0, n_starts=12, n_fits=3, tol=1e-3,
     timings["prepare"] = time.perf_counter() - clock
 
     tick = time.perf_counter()
-    proposal, starts = _starts(method, target, n_starts, atlas, network)
+    proposal = _network_proposal(target, network)
+    if method == "paper":
+        rounds, objective, n_curve, nfev = [[proposal]], "paper", 360, 100
+    else:
+        rounds = _atlas_rounds(target, proposal, atlas, n_starts, max_starts, seed)
+        objective, n_curve, nfev = "shape", 180, 20
     timings["starts"] = time.perf_counter() - tick
 
-    tick = time.perf_counter()
-    objective, n_curve, nfev = ("paper", 360, 100) if method == "paper" else ("shape", 180, 20)
-    tried = []
-    for params in starts:
-        refined = refine_descriptors(params, target.descriptors, objective, n_points=n_curve,
-                                     max_nfev=nfev).linkage
-        placed = place_fourbar(refined, target.curve)
-        tried.append((_point_error(placed, target.points), refined, placed))
-        if tried[-1][0] < tol:
+    best, n_tried = [], 0
+    timings["refine"] = timings["fit"] = 0.0
+    for starts in rounds:
+        tick = time.perf_counter()
+        tried = _place_starts(starts, target, objective, n_curve, nfev, tol)
+        n_tried += len(tried)
+        timings["refine"] += time.perf_counter() - tick
+        tick = time.perf_counter()
+        if fit_points:
+            tried = _fit_best(tried, target, n_fits, tol)
+        timings["fit"] += time.perf_counter() - tick
+        best = sorted(best + tried[:1], key=lambda item: item[0])
+        if best[0][0] <= widen_above:
             break
-    tried.sort(key=lambda item: item[0])
-    timings["refine"] = time.perf_counter() - tick
 
-    tick = time.perf_counter()
-    if fit_points:
-        fitted = []
-        for error, refined, placed in tried[:n_fits]:
-            if error >= tol:
-                placed = refine_points(placed, target.points).linkage
-                error = _point_error(placed, target.points)
-            fitted.append((error, refined, placed))
-            if error < tol:
-                break
-        tried = sorted(fitted, key=lambda item: item[0])
-    timings["fit"] = time.perf_counter() - tick
-
-    _, refined, placed_n = tried[0]
+    _, refined, placed_n = best[0]
     return finish_synthesis(method, points, target, FourBar.from_params(proposal), refined,
-                            placed_n, timings, clock, len(starts))
+                            placed_n, timings, clock, n_tried)
 
 
 def finish_synthesis(method, points, target, proposal, refined, placed_n, timings, clock, n_starts):
