@@ -1,0 +1,156 @@
+"""Tests of the command line, ``python -m linkage_lab synthesize CURVE.csv``.
+
+The successful runs use the default atlas and network (cached under ~/.cache/linkage_lab after
+their first build); there are two of them. The error paths fail before anything is loaded.
+"""
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from linkage_lab import FourBar, PlacedFourBar, is_crank_rocker, rms_point_error
+from linkage_lab.__main__ import main
+from linkage_lab.curves import rms_radius
+
+PLACED_KEYS = {"O2", "O4", "r2", "r3", "r4", "r5", "theta_c", "branch"}
+
+
+def cli(*args, cwd=None):
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    return subprocess.run([sys.executable, "-m", "linkage_lab", *map(str, args)], capture_output=True,
+                          text=True, timeout=300, env=env, cwd=cwd)
+
+
+def write_csv(path, points, header="x,y"):
+    lines = ["# a test curve", header] + [f"{float(z.real)!r},{float(z.imag)!r}" for z in np.asarray(points, dtype=complex)]
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path
+
+
+@pytest.fixture(scope="module")
+def coupler_points():
+    """40 irregular points of a placed crank-rocker's coupler curve, in odd units."""
+    placed = FourBar(2.9587, 3.4723, 3.5771, 3.3454, 3.3771).placed(translation=250 + 40j, rotation=2.0,
+                                                                   scale=12.0)
+    angles = np.sort(np.random.default_rng(5).uniform(0, 2 * np.pi, 40))
+    return placed.coupler_curve(angles=angles)
+
+
+def assert_one_error_line(proc, *words):
+    assert proc.returncode != 0
+    assert proc.stdout == ""
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1, proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert lines[0].startswith("error:")
+    for word in words:
+        assert word in lines[0], lines[0]
+
+
+# --- successful runs (two subprocesses) --------------------------------------------------------------
+
+def test_synthesize_prints_the_placed_four_bar(tmp_path, coupler_points):
+    csv = write_csv(tmp_path / "curve.csv", coupler_points)
+    proc = cli("synthesize", csv)
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    assert set(out["placed"]) == PLACED_KEYS
+    placed = PlacedFourBar.from_dict(out["placed"])
+    assert is_crank_rocker(placed) and out["grashof_type"] == "crank-rocker"
+    # the printed linkage does trace the given points, in their units and frame
+    error = rms_point_error(coupler_points, placed.coupler_curve(7200))
+    assert error / rms_radius(coupler_points) < 1e-3
+    assert out["rms_point_error"] == pytest.approx(error, rel=1e-2, abs=1e-9 * rms_radius(coupler_points))
+    assert out["rms_point_error_relative"] == pytest.approx(out["rms_point_error"] / rms_radius(coupler_points))
+
+
+def test_synthesize_writes_json_and_plot(tmp_path, coupler_points):
+    csv = write_csv(tmp_path / "curve.csv", coupler_points)
+    out_json, out_png = tmp_path / "out" / "linkage.json", tmp_path / "linkage.png"
+    out_json.parent.mkdir()
+    proc = cli("synthesize", csv, "--method", "paper", "--json", out_json, "--plot", out_png)
+    assert proc.returncode == 0, proc.stderr
+    printed = json.loads(proc.stdout)
+    written = json.loads(out_json.read_text(encoding="utf-8"))
+    assert written["method"] == "paper"
+    assert written["placed"] == printed["placed"]
+    assert written["n_points"] == len(coupler_points)
+    assert set(written["errors"]) >= {"rms_point_error", "rms_point_error_relative", "shape_distance"}
+    assert is_crank_rocker(PlacedFourBar.from_dict(written["placed"]))
+    data = out_png.read_bytes()
+    assert len(data) > 1000 and data[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+# --- error paths: one line on stderr, no traceback ------------------------------------------------------
+
+def test_bad_csv_line_is_one_clear_line(tmp_path, coupler_points):
+    csv = write_csv(tmp_path / "bad.csv", coupler_points[:20])
+    with open(csv, "a", encoding="utf-8") as fh:
+        fh.write("12.5,oops\n")
+    bad_line = len(csv.read_text().splitlines())
+    assert_one_error_line(cli("synthesize", csv), "bad.csv", f"line {bad_line}", "oops")
+
+
+def test_figure_eight_is_one_clear_line(tmp_path):
+    t = np.linspace(0, 2 * np.pi, 60, endpoint=False)
+    csv = write_csv(tmp_path / "eight.csv", np.sin(t) + 1j * np.sin(2 * t))
+    assert_one_error_line(cli("synthesize", csv), "not a simple closed curve")
+
+
+def test_missing_file_is_one_clear_line(tmp_path):
+    missing = tmp_path / "nowhere.csv"
+    assert_one_error_line(cli("synthesize", missing), "nowhere.csv")
+
+
+def test_help_shows_an_example():
+    proc = cli("synthesize", "--help")
+    assert proc.returncode == 0
+    assert "example" in proc.stdout.lower()
+    assert "python -m linkage_lab synthesize" in proc.stdout and "--json" in proc.stdout
+
+
+# --- more error paths, in-process (the same main() the module runs) ---------------------------------
+
+def run_main(capsys, *args):
+    code = main([str(a) for a in args])
+    captured = capsys.readouterr()
+    return code, captured.out, captured.err
+
+
+@pytest.mark.parametrize("content, words", [
+    ("0,0\n1,0\n1,1\n0,1\n", ["at least 8 points", "got 4"]),
+    ("", ["no x,y points"]),
+    ("x,y\n" + "\n".join(f"{i},{2 * i}" for i in range(12)), ["lie on a line"]),
+    ("x,y\n0,0\n1,nan\n2,2\n", ["line 3", "finite"]),
+])
+def test_bad_curves_exit_1_with_one_line(tmp_path, capsys, content, words):
+    csv = tmp_path / "c.csv"
+    csv.write_text(content, encoding="utf-8")
+    code, out, err = run_main(capsys, "synthesize", csv)
+    assert code == 1 and out == ""
+    assert len(err.strip().splitlines()) == 1 and err.startswith("error:")
+    for word in words:
+        assert word in err, err
+
+
+def test_binary_file_and_directory_are_one_line(tmp_path, capsys):
+    binary = tmp_path / "b.csv"
+    binary.write_bytes(b"\xff\xfe\x00\x81" * 10)
+    code, _, err = run_main(capsys, "synthesize", binary)
+    assert code == 1 and len(err.strip().splitlines()) == 1 and "b.csv" in err
+    code, _, err = run_main(capsys, "synthesize", tmp_path)
+    assert code == 1 and len(err.strip().splitlines()) == 1 and str(tmp_path.name) in err
+
+
+def test_usage_errors_exit_2(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["synthesize", "x.csv", "--method", "bogus"])
+    assert exc.value.code == 2
+    assert "bogus" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exc:
+        main([])
+    assert exc.value.code == 2
