@@ -32,7 +32,9 @@ from .kinematics import (
     grashof_type,
     is_crank_rocker,
     joint_positions,
+    transmission_angle_range,
     transmission_angles,
+    unassemblable_ranges,
 )
 from .sampling import sample_crank_rockers
 from .synthesis import Synthesis, synthesize
@@ -45,6 +47,6 @@ __all__ = [
     "superpose", "fourier_descriptors", "fourier_series", "reconstruct_curve", "turning_number",
     "CurveError", "LinkageError", "UnassemblableError", "FourBar", "PlacedFourBar",
     "coupler_curve", "coupler_curves", "crank_turns_fully", "grashof_type", "is_crank_rocker",
-    "joint_positions", "transmission_angles", "sample_crank_rockers", "Synthesis", "synthesize",
+    "joint_positions", "transmission_angle_range", "transmission_angles", "unassemblable_ranges", "sample_crank_rockers", "Synthesis", "synthesize",
     "__version__",
 ]

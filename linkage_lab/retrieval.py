@@ -13,8 +13,6 @@ from __future__ import annotations
 from functools import lru_cache
 
 import numpy as np
-from sklearn.neighbors import NearestNeighbors
-
 from .dataset import build_atlas
 
 __all__ = ["shape_embedding", "Atlas", "default_atlas"]
@@ -53,6 +51,8 @@ class Atlas:
     """
 
     def __init__(self, descriptors, params):
+        from sklearn.neighbors import NearestNeighbors  # imported here: keeps `import linkage_lab` quick
+
         self.descriptors = np.asarray(descriptors, dtype=float)
         self.params = np.asarray(params, dtype=float)
         self._index = NearestNeighbors().fit(shape_embedding(self.descriptors))

@@ -1,0 +1,113 @@
+"""The inverse map is many-to-one: measuring it, and ways around it.
+
+Every crank-rocker has a *cognate twin* in the paper's own parameter space: its third
+Roberts-Chebyshev cognate (:mod:`linkage_lab.cognates`) is also a crank-rocker, and in normal
+form (r2 = 1) it keeps the ground ``r1``, **swaps coupler and rocker** (``r3 <-> r4``) and
+moves the tracer point to ``r5' = r5 r4 / |r3 - r5 exp(i theta_c)|``. Mirrored when needed
+onto branch -1, it has exactly the same descriptors. A network trained on mean squared error
+sees both answers for one input and learns their average, which is neither.
+
+Two remedies are measured in notebook 08: *canonical targets* (train on the twin with
+``r3 <= r4`` only, and on ``cos, sin theta_c`` instead of the periodic angle), and retrieval,
+which returns real linkages instead of averages.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .kinematics import _solve
+
+__all__ = ["cognate_twins", "canonical_params", "params_from_canonical", "descriptor_collisions"]
+
+
+def cognate_twins(params):
+    """The normalised, branch -1 crank-rocker that traces the same shape as each linkage.
+
+    Parameters
+    ----------
+    params : array_like of shape (N, 5) or (5,)
+        Crank-rockers ``(r1, r3, r4, r5, theta_c)``, branch -1, r2 = 1.
+
+    Returns
+    -------
+    ndarray of the same shape
+        The cognate twin, mirrored onto branch -1 where needed (a mirror image has the same
+        descriptors), theta_c wrapped into [0, 2 pi).
+
+    Examples
+    --------
+    >>> twin = cognate_twins([3.0, 3.0, 2.5, 1.0, 5.0])
+    >>> twin[:3].tolist()
+    [3.0, 2.5, 3.0]
+    """
+    p = np.asarray(params, dtype=float)
+    single = p.ndim == 1
+    p = np.atleast_2d(p)
+    r1, r3, r4, r5, theta = p.T
+    w = r5 / r3 * np.exp(1j * theta)
+    # joints at crank angle 0, then the third cognate's crank pin C3 and coupler pin B3
+    A, B, _ = _solve(0.0, r1, 1.0, r3, r4, r5, theta, -1, 0.0)
+    O7 = w * r1
+    C3 = O7 + (1 - w) * (A - 0.0)
+    B3 = C3 - (1 - w) * (B - r1)
+    branch = np.where(((B3 - r1) * np.conj(C3 - r1)).imag > 0, 1, -1)
+    twin_theta = np.angle(-w / (1 - w))
+    twin_theta = np.where(branch > 0, -twin_theta, twin_theta)   # mirror onto branch -1
+    twin = np.column_stack([r1, r4, r3, np.abs(w) * r4 / np.abs(1 - w), np.mod(twin_theta, 2 * np.pi)])
+    return twin[0] if single else twin
+
+
+def canonical_params(params):
+    """Targets without the cognate ambiguity or the jump of theta_c at 2 pi.
+
+    Of a linkage and its cognate twin, keep the one with ``r3 <= r4``; encode theta_c by its
+    cosine and sine.
+
+    Returns
+    -------
+    ndarray of shape (N, 6)
+        ``(r1, r3, r4, r5, cos theta_c, sin theta_c)``.
+    """
+    p = np.atleast_2d(np.asarray(params, dtype=float))
+    chosen = np.where((p[:, 1] <= p[:, 2])[:, None], p, cognate_twins(p))
+    return np.column_stack([chosen[:, :4], np.cos(chosen[:, 4]), np.sin(chosen[:, 4])])
+
+
+def params_from_canonical(canonical):
+    """Back from :func:`canonical_params` to ``(r1, r3, r4, r5, theta_c)``."""
+    c = np.atleast_2d(np.asarray(canonical, dtype=float))
+    return np.column_stack([c[:, :4], np.mod(np.arctan2(c[:, 5], c[:, 4]), 2 * np.pi)])
+
+
+def descriptor_collisions(X, Y, descriptor_radius=0.02, dimension_gap=0.5):
+    """Pairs of linkages whose descriptors nearly agree while their dimensions do not.
+
+    Parameters
+    ----------
+    X : ndarray of shape (N, 2m)
+        Descriptors.
+    Y : ndarray of shape (N, 5)
+        Dimensions.
+    descriptor_radius : float, default 0.02
+        Largest distance between the pair's shape embeddings
+        (:func:`linkage_lab.retrieval.shape_embedding`).
+    dimension_gap : float, default 0.5
+        Smallest distance between the pair's lengths ``(r1, r3, r4, r5)``.
+
+    Returns
+    -------
+    pairs : ndarray of shape (K, 2)
+        Index pairs ``(i, j)``, i < j, each once.
+    """
+    from sklearn.neighbors import NearestNeighbors
+
+    from .retrieval import shape_embedding
+
+    E = shape_embedding(X)
+    index = NearestNeighbors(radius=descriptor_radius).fit(E)
+    neighbours = index.radius_neighbors(E, return_distance=False)
+    i = np.repeat(np.arange(len(E)), [len(n) for n in neighbours])
+    j = np.concatenate(neighbours) if len(neighbours) else np.empty(0, dtype=int)
+    keep = (i < j) & (np.linalg.norm(Y[i, :4] - Y[j, :4], axis=1) > dimension_gap)
+    return np.column_stack([i[keep], j[keep]])
