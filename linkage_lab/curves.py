@@ -42,9 +42,14 @@ def as_curve_batch(curves):
     Accepts complex (n,) or (N, n), and real (n, 2) or (N, n, 2). A repeated closing point
     (last equal to first) is dropped.
     """
-    arr = np.asarray(curves)
+    try:
+        arr = np.asarray(curves)
+    except ValueError:  # numpy >= 1.24 refuses ragged nested lists
+        raise CurveError("a curve must be a numeric array, not a ragged list") from None
     if arr.dtype == object:
         raise CurveError("a curve must be a numeric array, not a ragged list")
+    if arr.dtype.kind not in "biufc":
+        raise CurveError(f"a curve must hold numbers, got an array of {arr.dtype}")
     if np.iscomplexobj(arr):
         single = arr.ndim == 1
         z = arr.astype(complex).reshape(1, -1) if single else arr.astype(complex)
@@ -189,6 +194,12 @@ def smooth_closed_curve(points, n_points=360, smoothing=0.0):
     curve : complex ndarray of shape (n_points,)
     """
     z = as_curve(points)
+    try:
+        smoothing = float(smoothing)
+    except (TypeError, ValueError):
+        raise CurveError(f"smoothing must be a number >= 0, got {smoothing!r}") from None
+    if not (np.isfinite(smoothing) and smoothing >= 0):
+        raise CurveError(f"smoothing must be finite and >= 0 (0 passes through the points), got {smoothing!r}")
     keep = np.append(np.abs(np.diff(z)) > 0, np.abs(z[-1] - z[0]) > 0)
     z = z[keep]
     s, total = _arc_parameter(z)
@@ -201,27 +212,48 @@ def smooth_closed_curve(points, n_points=360, smoothing=0.0):
     return resample_by_arc_length(x + 1j * y, n_points)
 
 
-def _segments_cross(p1, p2, q1, q2):
-    """Proper crossings between segments p1-p2 and q1-q2 (broadcast)."""
+def _segments_meet(p1, p2, q1, q2, tol):
+    """Whether segments p1-p2 and q1-q2 cross or touch (broadcast).
+
+    A proper crossing, or an end point of one lying on the other (within ``tol``, a
+    distance): a vertex visited twice or a vertex on another side counts too. Collinear
+    sides that do not overlap do not meet.
+    """
     def cross(o, a, b):
         return ((a - o) * np.conj(b - o)).imag
+
+    def on_segment(x, s1, s2, d):
+        # |d| = |s2 - s1| * distance of x from the line; then x within the segment's span
+        seg = s2 - s1
+        along = ((x - s1) * np.conj(seg)).real
+        return (np.abs(d) <= tol * np.abs(seg)) & (along >= 0) & (along <= (seg * np.conj(seg)).real)
+
     d1, d2 = cross(q1, q2, p1), cross(q1, q2, p2)
     d3, d4 = cross(p1, p2, q1), cross(p1, p2, q2)
-    return (d1 * d2 < 0) & (d3 * d4 < 0)
+    eps_q, eps_p = tol * np.abs(q2 - q1), tol * np.abs(p2 - p1)
+    proper = (((d1 > eps_q) & (d2 < -eps_q)) | ((d1 < -eps_q) & (d2 > eps_q))) & \
+             (((d3 > eps_p) & (d4 < -eps_p)) | ((d3 < -eps_p) & (d4 > eps_p)))
+    touch = (on_segment(p1, q1, q2, d1) | on_segment(p2, q1, q2, d2)
+             | on_segment(q1, p1, p2, d3) | on_segment(q2, p1, p2, d4))
+    return proper | touch
 
 
 def is_simple_curve(curve):
-    """True if no two non-adjacent sides of the closed polygon cross.
+    """True if no two non-adjacent sides of the closed polygon cross or touch.
 
-    O(n^2) in memory and time; meant for target curves of a few hundred points.
+    Repeated consecutive points (zero-length sides) are ignored; a point visited twice, or a
+    vertex lying on another side (to within 1e-9 of the curve's size), makes the curve not
+    simple. O(n^2) in memory and time; meant for target curves of a few hundred points.
     """
     z = as_curve(curve)
+    z = z[np.abs(np.roll(z, -1) - z) > 0]  # drop repeated consecutive points
     a, b = z, np.roll(z, -1)
     n = len(z)
     i, j = np.triu_indices(n, k=2)
     keep = ~((i == 0) & (j == n - 1))  # the first and last sides share V_0
     i, j = i[keep], j[keep]
-    return not bool(np.any(_segments_cross(a[i], b[i], a[j], b[j])))
+    tol = 1e-9 * float(np.max(np.abs(z - z.mean())))
+    return not bool(np.any(_segments_meet(a[i], b[i], a[j], b[j], tol)))
 
 
 def rms_radius(curve):
@@ -279,7 +311,7 @@ def best_similarity(curve, reference, mirror=True, n_samples=256):
     z = as_curve(curve)
     r = resample_by_arc_length(reference, n_samples)
     r0 = r - r.mean()
-    best = None
+    candidates = []
     for flip in (False, True) if mirror else (False,):
         for variant in ((np.conj(z) if flip else z), (np.conj(z) if flip else z)[::-1]):
             c0 = resample_by_arc_length(variant, n_samples)
@@ -287,18 +319,30 @@ def best_similarity(curve, reference, mirror=True, n_samples=256):
             # corr[k] = sum_j conj(c0[j]) r0[j + k]: r0 shifted by k against c0
             corr = np.fft.ifft(np.conj(np.fft.fft(c0)) * np.fft.fft(r0))
             k = int(np.argmax(np.abs(corr)))
-            score = np.abs(corr[k]) ** 2 / (np.vdot(c0, c0).real * np.vdot(r0, r0).real)
-            if best is None or score > best[0]:
-                best = (score, flip, variant, k)
-    _, flip, variant, k = best
+            norm = np.vdot(c0, c0).real
+            gap = 1 - np.abs(corr[k]) ** 2 / (norm * np.vdot(r0, r0).real)
+            # what being up to half a sample off can cost: a quarter of one step's energy
+            half_step = np.sum(np.abs(np.roll(c0, -1) - c0) ** 2) / (4 * norm)
+            candidates.append((gap, half_step, flip, variant, k))
+    # A variant can beat the best integer-shift fit after the sub-sample refinement only if
+    # its integer-shift gap is within the half-sample cost of it (nearly symmetric shapes):
+    # refine all of those and keep the best refined fit.
+    best_integer_gap = min(c[0] for c in candidates)
+    best = None
+    for gap, half_step, flip, variant, k in candidates:
+        if gap > best_integer_gap + 2 * half_step:
+            continue
 
-    def gap_at(u):
-        return _fit(resample_by_arc_length(variant, n_samples, start=-(k + u) / n_samples), r)[2]
+        def gap_at(u, variant=variant, k=k):
+            return _fit(resample_by_arc_length(variant, n_samples, start=-(k + u) / n_samples), r)[2]
 
-    u = optimize.minimize_scalar(gap_at, bounds=(-1, 1), method="bounded",
-                                 options={"xatol": 1e-5}).x
-    u = u if gap_at(u) < gap_at(0.0) else 0.0
-    factor, offset, gap = _fit(resample_by_arc_length(variant, n_samples, start=-(k + u) / n_samples), r)
+        u = optimize.minimize_scalar(gap_at, bounds=(-1, 1), method="bounded",
+                                     options={"xatol": 1e-5}).x
+        u = u if gap_at(u) < gap_at(0.0) else 0.0
+        factor, offset, refined = _fit(resample_by_arc_length(variant, n_samples, start=-(k + u) / n_samples), r)
+        if best is None or refined < best[0]:
+            best = (refined, factor, offset, flip)
+    gap, factor, offset, flip = best
     return Similarity(complex(factor), complex(offset), flip), float(np.sqrt(max(gap, 0.0)))
 
 
@@ -344,6 +388,11 @@ def distances_to_curve(points, curve):
     if not np.iscomplexobj(p):
         p = as_curve_batch(points)[0][0]
     z = np.asarray(curve)
+    if not (np.iscomplexobj(z) and z.ndim == 1):
+        z, single = as_curve_batch(curve)
+        if not single:
+            raise CurveError(f"expected one curve, got a batch of {z.shape[0]}")
+        z = z[0]
     a, b = z, np.roll(z, -1)
     ab = b - a
     ab2 = np.abs(ab) ** 2
