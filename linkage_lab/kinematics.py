@@ -548,12 +548,15 @@ class PlacedFourBar:
         The map is ``z -> translation + scale * exp(i rotation) * (conj(z) if mirror else z)``:
         mirror first (about the real axis), then scale, rotate and translate.
         """
+        if not isinstance(fourbar, FourBar):
+            raise TypeError(f"expected a FourBar, got {type(fourbar).__name__}")
         scale = _check_length("scale", scale)
-        turn = scale * np.exp(1j * float(rotation))
+        translation = _check_point("translation", translation)
+        turn = scale * np.exp(1j * _check_angle("rotation", rotation))
         source = fourbar.mirrored() if mirror else fourbar
         return cls(
-            O2=complex(translation),
-            O4=complex(translation) + turn * fourbar.r1,
+            O2=translation,
+            O4=translation + turn * fourbar.r1,
             r2=scale * fourbar.r2,
             r3=scale * fourbar.r3,
             r4=scale * fourbar.r4,
