@@ -711,6 +711,19 @@ def test_placed_from_dict_needs_a_dict(bad):
         PlacedFourBar.from_dict(bad)
 
 
+@pytest.mark.parametrize("kwargs, word", [
+    (dict(translation="here"), "translation"),
+    (dict(translation=complex(np.nan, 0)), "translation"),
+    (dict(translation=(1, 2)), "translation"),
+    (dict(rotation="north"), "rotation"),
+    (dict(rotation=np.inf), "rotation"),
+    (dict(rotation=None), "rotation"),
+])
+def test_placed_fourbar_rejects_bad_translation_and_rotation(kwargs, word):
+    with pytest.raises(LinkageError, match=word):
+        FourBar(**GOOD).placed(**kwargs)
+
+
 def test_placed_fourbar_rejects_bad_scale_and_unassemblable_angles():
     with pytest.raises(LinkageError, match="scale"):
         FourBar(**GOOD).placed(scale=0)
