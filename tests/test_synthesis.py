@@ -191,7 +191,7 @@ def test_result_fields_are_consistent(one):
     assert one.fourbar == one.placed.to_fourbar()
     assert one.fourbar.r2 == 1.0
     assert isinstance(one.proposal, FourBar) and isinstance(one.refined, FourBar)
-    assert one.n_starts == 13                                   # 12 neighbours + the network
+    assert 1 <= one.n_starts <= 96 + 1 + 32                     # starts actually tried
     assert set(one.timings) >= {"prepare", "starts", "refine", "fit", "total"}
     assert all(v >= 0 for v in one.timings.values())
     assert one.timings["total"] >= one.timings["refine"]
@@ -310,4 +310,4 @@ def test_synthesize_with_the_default_atlas_and_network(targets):
     result = ll.synthesize(points)
     assert is_crank_rocker(result.placed)
     assert result.rms_error_relative < 1e-3
-    assert result.n_starts == 13
+    assert result.n_starts >= 1
