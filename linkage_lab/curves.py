@@ -241,18 +241,24 @@ def _segments_meet(p1, p2, q1, q2, tol):
 def is_simple_curve(curve):
     """True if no two non-adjacent sides of the closed polygon cross or touch.
 
-    Repeated consecutive points (zero-length sides) are ignored; a point visited twice, or a
-    vertex lying on another side (to within 1e-9 of the curve's size), makes the curve not
-    simple. O(n^2) in memory and time; meant for target curves of a few hundred points.
+    Repeated consecutive points (zero-length sides) are ignored; a point visited twice or a
+    vertex lying on another side (to within 1e-9 of the curve's size) makes the curve not
+    simple. (A side doubling back along the previous one always puts a vertex on a
+    non-adjacent side, so it is caught too.) O(n^2) in memory and time (a cheap bounding-box test first, the exact test only
+    on sides whose boxes overlap); meant for target curves of a few hundred points.
     """
     z = as_curve(curve)
     z = z[np.abs(np.roll(z, -1) - z) > 0]  # drop repeated consecutive points
     a, b = z, np.roll(z, -1)
     n = len(z)
-    i, j = np.triu_indices(n, k=2)
-    keep = ~((i == 0) & (j == n - 1))  # the first and last sides share V_0
-    i, j = i[keep], j[keep]
     tol = 1e-9 * float(np.max(np.abs(z - z.mean())))
+    lo_x, hi_x = np.minimum(a.real, b.real) - tol, np.maximum(a.real, b.real) + tol
+    lo_y, hi_y = np.minimum(a.imag, b.imag) - tol, np.maximum(a.imag, b.imag) + tol
+    near = ((lo_x[:, None] <= hi_x[None, :]) & (lo_x[None, :] <= hi_x[:, None])
+            & (lo_y[:, None] <= hi_y[None, :]) & (lo_y[None, :] <= hi_y[:, None]))
+    near = np.triu(near, k=2)   # non-adjacent pairs i < j - 1 ...
+    near[0, n - 1] = False      # ... except the first and last sides, which share V_0
+    i, j = np.nonzero(near)
     return not bool(np.any(_segments_meet(a[i], b[i], a[j], b[j], tol)))
 
 
