@@ -3,7 +3,7 @@ similarity and superposition, shape distance, point errors, presets."""
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from linkage_lab import (
@@ -340,6 +340,62 @@ def test_figure_eight_with_a_vertex_exactly_at_the_crossing_is_not_simple():
     assert is_simple_curve(np.array([0, 2, 2 + 2j, 1 + 0.5j, 0 + 2j]))
     # two sides overlapping along a stretch of the same line
     assert not is_simple_curve(np.array([0, 3, 3 + 1j, 2 + 1j, 2, 1, 1 + 1j, 1j]))
+
+
+def exact_is_simple(points):
+    """Whether a closed polygon with integer vertices is simple, in exact integer arithmetic.
+
+    The textbook test: no two non-adjacent sides intersect (crossing or touching, by
+    orientation signs and on-segment checks), and no side doubles back along the next.
+    """
+    pts = [tuple(p) for p in points]
+    pts = [p for k, p in enumerate(pts) if p != pts[(k + 1) % len(pts)]]  # drop repeats
+    n = len(pts)
+
+    def orient(p, q, r):
+        v = (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
+        return (v > 0) - (v < 0)
+
+    def within(p, q, r):     # r, collinear with p-q, lies on the segment p-q
+        return min(p[0], q[0]) <= r[0] <= max(p[0], q[0]) and min(p[1], q[1]) <= r[1] <= max(p[1], q[1])
+
+    def meet(p1, p2, p3, p4):
+        d1, d2 = orient(p3, p4, p1), orient(p3, p4, p2)
+        d3, d4 = orient(p1, p2, p3), orient(p1, p2, p4)
+        if d1 * d2 < 0 and d3 * d4 < 0:
+            return True
+        return ((d1 == 0 and within(p3, p4, p1)) or (d2 == 0 and within(p3, p4, p2))
+                or (d3 == 0 and within(p1, p2, p3)) or (d4 == 0 and within(p1, p2, p4)))
+
+    sides = [(pts[k], pts[(k + 1) % n]) for k in range(n)]
+    for i in range(n):
+        for j in range(i + 2, n):
+            if i == 0 and j == n - 1:
+                continue
+            if meet(*sides[i], *sides[j]):
+                return False
+    for k in range(n):
+        (p, q), (_, r) = sides[k], sides[(k + 1) % n]
+        u, v = (q[0] - p[0], q[1] - p[1]), (r[0] - q[0], r[1] - q[1])
+        if u[0] * v[1] - u[1] * v[0] == 0 and u[0] * v[0] + u[1] * v[1] < 0:
+            return False
+    return True
+
+
+@settings(max_examples=300)   # cheap, and the degenerate cases are many
+@given(st.lists(st.tuples(st.integers(0, 4), st.integers(0, 4)), min_size=4, max_size=9))
+def test_is_simple_curve_against_exact_integer_geometry(points):
+    # small integer grids are full of the hard cases: collinear sides, vertices on sides,
+    # points visited twice, sides that double back
+    assume(len(set(points)) >= 4)
+    assert is_simple_curve(np.array(points, dtype=float)) == exact_is_simple(points)
+
+
+def test_a_side_that_doubles_back_is_not_simple():
+    assert not is_simple_curve(np.array([0, 2, 2 + 2j, 2 + 1j, 2 + 3j, 2j]))   # a spike
+    assert not is_simple_curve(np.array([0, 2, 2 + 2j, 2 + 3j, 2 + 2.5j, 2j]))  # a short one
+    assert not is_simple_curve(np.array([0, 2, 2 + 2j, 2 - 1j, 3j]))           # overshooting
+    assert is_simple_curve(np.array([0, 2, 2 + 1j, 2 + 2j, 2j]))               # straight on
 
 
 def test_is_simple_curve_collinear_sides_and_repeated_points_are_fine():
