@@ -1,0 +1,479 @@
+"""The classroom explorer, headless: set widget values, check what is plotted and read out.
+
+No kernel and no browser: the explorer runs with ``backend="none"`` (artists updated, nothing
+rendered) except where a test asks for the inline PNG path. Setting a control's ``value``
+triggers the same observer as moving the slider in a browser.
+"""
+
+import base64
+import math
+
+import ipywidgets as widgets
+from ipywidgets.widgets.widget_link import Link
+import numpy as np
+import pytest
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from linkage_lab import FourBar, LinkageError, coupler_curve, fourier_descriptors, grashof_type
+from linkage_lab import explorer as explorer_module
+from linkage_lab.curves import distances_to_curve, superpose
+from linkage_lab.dataset import build_dataset
+from linkage_lab.explorer import CONTROL_NAMES, PARAMETERS, PRESETS, explore
+from linkage_lab.kinematics import joint_positions, transmission_angle_range, unassemblable_ranges
+from linkage_lab.network import predict_fourbars, train_paper_network
+
+
+@pytest.fixture
+def ex():
+    explorer = explore(backend="none")
+    yield explorer
+    explorer.close()
+
+
+@pytest.fixture(scope="module")
+def small_network():
+    """A paper network trained quickly on a small set: good enough to test the overlay."""
+    X, Y = build_dataset(1000, cache=False, progress=False)
+    return train_paper_network(X, Y, max_iter=100)
+
+
+def xy(line):
+    x, y = line.get_data()
+    return np.asarray(x, dtype=float) + 1j * np.asarray(y, dtype=float)
+
+
+def closed(z):
+    return np.append(z, z[:1])
+
+
+def current_fourbar(explorer):
+    v = explorer.values
+    return FourBar(*(v[name] for name in PARAMETERS), branch=v["branch"])
+
+
+# ---------------------------------------------------------------------------- the parts
+
+
+def test_ui_controls_and_figure(ex):
+    assert isinstance(ex.ui, widgets.VBox)
+    assert set(ex.controls) == set(CONTROL_NAMES)
+    assert all(isinstance(ex.controls[name], widgets.FloatSlider) for name in PARAMETERS)
+    assert isinstance(ex.controls["crank_angle"], widgets.IntSlider)
+    assert isinstance(ex.controls["branch"], widgets.ToggleButtons)
+    assert isinstance(ex.figure, Figure)
+    assert set(ex.axes) == {"linkage", "descriptors"}
+
+    def descendants(widget):
+        yield widget
+        for child in getattr(widget, "children", ()):
+            yield from descendants(child)
+
+    inside = list(descendants(ex.ui))
+    for widget in [*ex.controls.values(), ex.play, ex.preset_menu, *ex.buttons.values(), ex.output]:
+        assert any(widget is w for w in inside), widget
+
+
+def test_play_is_linked_to_the_crank_angle_in_the_browser(ex):
+    link = ex.play_link
+    assert isinstance(link, Link)  # jslink: runs in the frontend, no kernel round trip
+    assert link.source == (ex.play, "value") and link.target == (ex.controls["crank_angle"], "value")
+    assert (ex.play.min, ex.play.max) == (ex.controls["crank_angle"].min, ex.controls["crank_angle"].max)
+
+
+def test_starts_at_example_1(ex):
+    assert ex.values == {**PRESETS["example 1"].values, "crank_angle": 0}
+
+
+# ---------------------------------------------------------------------------- plotted data
+
+
+@pytest.mark.parametrize("values", [
+    dict(r1=2.5, r3=3.2, r4=3.1, r5=2.0, theta_c=0.7),
+    dict(r1=4.0, r3=2.5, r4=4.5, r5=1.2, theta_c=-1.0, branch=1),
+    dict(r1=1.1711, r3=13.8151, r4=13.8736, r5=2.6779, theta_c=-0.8907),
+])
+def test_plotted_curve_is_the_coupler_curve(ex, values):
+    for name, value in values.items():
+        ex.controls[name].value = value
+    expected = coupler_curve(current_fourbar(ex), n_points=ex.n_points)
+    np.testing.assert_allclose(xy(ex.artists["curve"]), closed(expected), atol=1e-12)
+    assert ex.fourbar == current_fourbar(ex)
+
+
+def test_branch_toggle_draws_the_other_assembly(ex):
+    before = xy(ex.artists["curve"]).copy()
+    ex.controls["branch"].value = 1
+    after = xy(ex.artists["curve"])
+    np.testing.assert_allclose(after, closed(coupler_curve(FourBar(*ex.fourbar.params, branch=1))), atol=1e-12)
+    assert not np.allclose(before, after)
+
+
+@pytest.mark.parametrize("degrees", [0, 75, 200, 359])
+def test_links_and_tracer_at_the_crank_angle(ex, degrees):
+    ex.controls["crank_angle"].value = degrees
+    pos = joint_positions(ex.fourbar, angles=[math.radians(degrees)])
+    A, B, P = pos.A[0], pos.B[0], pos.P[0]
+    np.testing.assert_allclose(xy(ex.artists["tracer"]), [P], atol=1e-12)
+    np.testing.assert_allclose(xy(ex.artists["crank"]), [0, A], atol=1e-12)
+    np.testing.assert_allclose(xy(ex.artists["rocker"]), [ex.fourbar.r1, B], atol=1e-12)
+    np.testing.assert_allclose(ex.artists["coupler"].get_xy()[:3], [[A.real, A.imag], [B.real, B.imag],
+                                                                   [P.real, P.imag]], atol=1e-12)
+    # the tracer is on the plotted curve, at sample k = degrees of the 360 crank angles
+    assert np.isclose(xy(ex.artists["curve"])[degrees], P)
+
+
+def test_crank_angle_moves_links_but_keeps_the_curve(ex):
+    curve = xy(ex.artists["curve"]).copy()
+    descriptors = ex.descriptors.copy()
+    ex.controls["crank_angle"].value = 123
+    np.testing.assert_array_equal(xy(ex.artists["curve"]), curve)
+    np.testing.assert_array_equal(ex.descriptors, descriptors)
+
+
+def test_descriptor_bars_are_the_curve_descriptors(ex):
+    ex.set(r1=3.4, r5=2.2, theta_c=1.1)
+    expected = fourier_descriptors(coupler_curve(ex.fourbar))
+    heights = [bar.get_height() for bar in ex.artists["bars"]]
+    np.testing.assert_allclose(heights, expected, atol=1e-12)
+    assert all(bar.get_visible() for bar in ex.artists["bars"])
+    assert ex.artists["descriptor_message"].get_text() == ""
+    top = ex.axes["descriptors"].get_ylim()[1]
+    assert top >= max(expected.max(), math.pi / 2)
+
+
+def test_updates_change_artists_in_place(ex):
+    artists = {name: id(artist) for name, artist in ex.artists.items() if name not in ("labels", "grid")}
+    children = [len(ax.get_children()) for ax in ex.axes.values()]
+    figure_children = len(ex.figure.get_children())
+    ex.set(r1=6.5, r3=2.0, branch=1, crank_angle=180)
+    ex.apply_preset("crunode")
+    ex.controls["r4"].value = 0.5
+    assert {name: id(artist) for name, artist in ex.artists.items()
+            if name not in ("labels", "grid")} == artists
+    assert [len(ax.get_children()) for ax in ex.axes.values()] == children
+    assert len(ex.figure.get_children()) == figure_children
+
+
+# ---------------------------------------------------------------------------- readouts
+
+
+@pytest.mark.parametrize("values, kind", [
+    ({}, "crank-rocker"),                                 # example 1
+    (dict(r1=0.5), "double-crank"),                       # the ground is the shortest link
+    (dict(r1=3, r3=3, r4=2.5, r5=1, theta_c=5), "crank-rocker"),
+])
+def test_readouts_of_linkages_whose_crank_turns(ex, values, kind):
+    ex.set(**values)
+    g = grashof_type(ex.fourbar)
+    assert g.name == kind
+    assert ex.artists["grashof"].get_text().startswith(kind)
+    assert ex.artists["crank_rocker"].get_text() == ("yes" if kind == "crank-rocker" else "no")
+    low, high = (math.degrees(t) for t in transmission_angle_range(ex.fourbar))
+    assert ex.artists["transmission"].get_text() == f"min {low:.1f}°, max {high:.1f}°"
+    np.testing.assert_allclose(ex.transmission, transmission_angle_range(ex.fourbar))
+    assert ("crank-rocker" in ex.readout) and (f"{low:.1f}°" in ex.readout)
+    if kind == "crank-rocker":
+        assert ex.artists["message"].get_text() == ""
+    else:
+        assert f"not a crank-rocker (a {kind})" in ex.artists["message"].get_text()
+
+
+def test_readouts_of_a_triple_rocker_use_the_positions_that_exist(ex):
+    ex.set(r1=6.5)
+    assert ex.artists["grashof"].get_text().startswith("triple-rocker (not Grashof")
+    assert ex.artists["crank_rocker"].get_text() == "no"
+    with pytest.raises(LinkageError):
+        transmission_angle_range(ex.fourbar)
+    assert ex.artists["transmission"].get_text().endswith("(where it assembles)")
+
+
+# ---------------------------------------------------------------------------- presets
+
+
+@pytest.mark.parametrize("name", sorted(PRESETS))
+def test_each_preset_sets_the_sliders_to_its_values(ex, name):
+    ex.controls["crank_angle"].value = 40
+    ex.preset_menu.value = name                      # as choosing it in the menu does
+    preset = PRESETS[name]
+    for parameter, value in zip(PARAMETERS, preset.params):
+        assert ex.controls[parameter].value == value, parameter
+    assert ex.controls["branch"].value == preset.branch
+    assert ex.controls["crank_angle"].value == 40    # a preset keeps the crank where it is
+    assert ex.fourbar == FourBar(*preset.params, branch=preset.branch)
+    assert ex.preset_menu.value == name
+    np.testing.assert_allclose(xy(ex.artists["curve"]), closed(joint_positions(ex.fourbar).P))
+
+
+def test_moving_a_slider_leaves_the_preset(ex):
+    ex.apply_preset("straight line")
+    assert ex.preset_menu.value == "straight line"
+    ex.controls["r5"].value = 4.0
+    assert ex.preset_menu.value is None
+    ex.preset_menu.value = "straight line"           # choosing it again loads it again
+    assert ex.controls["r5"].value == 5.0
+
+
+def test_paper_examples_are_the_published_numbers():
+    assert PRESETS["example 1"].params == (2.9587, 3.4723, 3.5771, 3.3454, 3.3771)
+    assert PRESETS["example 2"].params == (3, 3, 2.5, 1, 5)
+    assert PRESETS["example 3"].params == (1.1711, 13.8151, 13.8736, 2.6779, -0.8907)
+
+
+def test_classic_shapes_are_what_they_say(ex):
+    from linkage_lab import turning_number
+
+    # Hoeken: for half the crank turn P runs along a line, within 0.15% of the curve's width
+    ex.apply_preset("straight line")
+    curve = coupler_curve(ex.fourbar, 720)
+    flat = curve[np.argsort(curve.imag)[:360]]
+    line = np.polyfit(flat.real, flat.imag, 1)
+    assert np.ptp(flat.real) > 0.9 * np.ptp(curve.real)
+    assert np.max(np.abs(np.polyval(line, flat.real) - flat.imag)) < 1.5e-3 * np.ptp(curve.real)
+    # the cusp: still a simple curve, but the tracer (nearly) stops there
+    ex.apply_preset("cusp")
+    curve = coupler_curve(ex.fourbar, 3600)
+    speed = np.abs(np.diff(closed(curve)))
+    assert turning_number(curve) in (-1, 1)
+    assert speed.min() < 2e-3 * speed.mean()
+    # the crunode: a loop, so the curve crosses itself and has no descriptors
+    ex.apply_preset("crunode")
+    assert turning_number(coupler_curve(ex.fourbar)) == 0
+    assert ex.descriptors is None and "crosses itself" in ex.artists["descriptor_message"].get_text()
+    for name in ("straight line", "cusp", "crunode"):
+        assert grashof_type(FourBar(*PRESETS[name].params)).is_crank_rocker
+
+
+def test_random_crank_rocker_is_seeded_and_reproducible():
+    first, second, other = explore(seed=7, backend="none"), explore(seed=7, backend="none"), explore(seed=8, backend="none")
+    try:
+        def draws(explorer, n=3):
+            out = []
+            for _ in range(n):
+                explorer.buttons["random"].click()
+                out.append(tuple(explorer.controls[p].value for p in PARAMETERS))
+            return out
+
+        a, b, c = draws(first), draws(second), draws(other)
+        assert a == b
+        assert len(set(a)) == 3                       # each press draws a new linkage
+        assert a != c
+        for params in a:
+            assert grashof_type(FourBar(*params)).is_crank_rocker
+            assert all(1 <= x <= 5 for x in params[:4])
+        assert "no. 3 (seed 7)" in first.status.value
+    finally:
+        for explorer in (first, second, other):
+            explorer.close()
+
+
+def test_reset_returns_to_the_start():
+    ex = explore("cusp", crank_angle=30, branch=1, backend="none")
+    start = ex.values
+    ex.set(r1=4, r3=2, crank_angle=200, branch=-1)
+    ex.buttons["reset"].click()
+    assert ex.values == start
+    assert ex.values["branch"] == 1 and ex.values["crank_angle"] == 30
+    ex.close()
+
+
+def test_unknown_names_are_refused(ex):
+    with pytest.raises(LinkageError, match="unknown preset"):
+        ex.apply_preset("nonsense")
+    with pytest.raises(LinkageError, match="unknown control"):
+        ex.set(r2=2)
+    with pytest.raises(LinkageError, match="unknown preset"):
+        explore("nonsense", backend="none")
+    with pytest.raises(LinkageError):
+        explore((1, 2, 3), backend="none")
+    with pytest.raises(LinkageError, match="backend"):
+        explore(backend="svg")
+
+
+# ---------------------------------------------------------------------------- failing settings
+
+
+def test_unassemblable_setting_shows_the_part_that_exists(ex):
+    ex.controls["r1"].value = 6.5                  # example 1 with a long ground: a triple-rocker
+    fb = ex.fourbar
+    ranges = unassemblable_ranges(fb)
+    assert ranges, "the setting should not assemble everywhere"
+    message = ex.artists["message"].get_text()
+    for a, b in ranges:
+        assert f"{math.degrees(a):.0f}° to {math.degrees(b):.0f}°" in message
+    assert message.startswith("cannot be assembled for crank angles")
+    curve = xy(ex.artists["curve"])
+    expected = joint_positions(fb).P
+    np.testing.assert_array_equal(np.isnan(curve[:-1]), np.isnan(expected))
+    np.testing.assert_allclose(curve[:-1][~np.isnan(expected)], expected[~np.isnan(expected)])
+    assert np.isnan(curve).any() and np.isfinite(curve).any()
+    assert ex.descriptors is None
+    assert "incomplete" in ex.artists["descriptor_message"].get_text()
+    assert not any(bar.get_visible() for bar in ex.artists["bars"])
+    assert ex.unassemblable == ranges
+
+
+def test_crank_angle_where_it_cannot_close(ex):
+    ex.set(r1=6.5, crank_angle=180)
+    assert not ex.artists["rocker"].get_visible() and not ex.artists["tracer"].get_visible()
+    assert ex.artists["pose_message"].get_text() == "no position at crank angle 180°"
+    A = joint_positions(ex.fourbar, angles=[math.pi]).A[0]
+    np.testing.assert_allclose(xy(ex.artists["crank"]), [0, A], atol=1e-12)
+    ex.controls["crank_angle"].value = 0
+    assert ex.artists["tracer"].get_visible() and ex.artists["pose_message"].get_text() == ""
+
+
+def test_a_linkage_that_never_closes(ex):
+    ex.set(r1=10.0, r3=0.5, r4=0.5)
+    assert ex.artists["message"].get_text().startswith("cannot be assembled at any crank angle")
+    assert np.isnan(xy(ex.artists["curve"])).all()
+    assert ex.transmission is None
+    assert ex.artists["transmission"].get_text() == "no position exists"
+    ex.figure.canvas.draw()                          # and it still draws
+
+
+def test_rocker_crank_is_labelled_not_a_crank_rocker(ex):
+    ex.apply_preset("example 2")
+    ex.controls["r4"].value = 0.8
+    assert ex.grashof.name == "rocker-crank"
+    assert "not a crank-rocker (a rocker-crank)" in ex.artists["message"].get_text()
+    assert ex.artists["crank_rocker"].get_text() == "no"
+
+
+def test_non_simple_curve_shows_a_message_not_bars(ex):
+    ex.apply_preset("crunode")
+    assert ex.descriptors is None
+    assert not any(bar.get_visible() for bar in ex.artists["bars"])
+    assert "turning number 0" in ex.artists["descriptor_message"].get_text()
+    ex.figure.canvas.draw()
+    ex.apply_preset("example 1")                     # and back
+    assert ex.descriptors is not None and ex.artists["descriptor_message"].get_text() == ""
+
+
+def test_extreme_slider_values_never_raise(ex):
+    low, high = ex.controls["r1"].min, ex.controls["r1"].max
+    for name in ("r1", "r3", "r4", "r5"):
+        for value in (low, high):
+            ex.controls[name].value = value
+            ex.figure.canvas.draw()
+    ex.set(theta_c=ex.controls["theta_c"].min, branch=1)
+    ex.figure.canvas.draw()
+
+
+# ---------------------------------------------------------------------------- the network
+
+
+def test_ask_the_network_overlays_its_proposal(small_network):
+    ex = explore("example 2", network=small_network, backend="none")
+    proposal = ex.ask_network()
+    expected = FourBar.from_params(predict_fourbars(small_network, ex.descriptors[None, :])[0])
+    assert proposal == expected == ex.proposal
+    text = ex.artists["proposal_text"].get_text()
+    for name in ("r1", "r3", "r4", "r5"):
+        assert f"{name} = {getattr(proposal, name):.4f}" in text
+    assert f"θc = {proposal.theta_c:.4f}" in text
+    plotted = xy(ex.artists["proposal_curve"])
+    target = coupler_curve(ex.fourbar)
+    if "cannot be assembled" in text:
+        assert np.isnan(plotted).all()
+    else:
+        own = joint_positions(proposal).P
+        candidates = [superpose(own, target, mirror=m) for m in (False, True)]
+        gaps = [np.sqrt(np.mean(distances_to_curve(c, target) ** 2)) for c in candidates]
+        best = candidates[int(np.argmin(gaps))]
+        np.testing.assert_allclose(plotted, closed(best), atol=1e-9)
+        assert ("mirror image" in text) == (int(np.argmin(gaps)) == 1)
+    # a new curve forgets the old answer
+    ex.controls["r5"].value = 1.5
+    assert ex.proposal is None and np.isnan(xy(ex.artists["proposal_curve"])).all()
+    assert ex.artists["proposal_text"].get_text() == ""
+    # but turning the crank does not
+    ex.ask_network()
+    ex.controls["crank_angle"].value = 90
+    assert ex.proposal is not None
+    ex.close()
+
+
+def test_ask_button_uses_the_injected_network(small_network):
+    ex = explore(network=small_network, backend="none")
+    ex.buttons["ask"].click()
+    assert ex.proposal is not None and ex.network is small_network
+    ex.close()
+
+
+class _Refuses:
+    def predict(self, X):
+        raise AssertionError("the network must not be asked")
+
+
+def test_no_descriptors_no_question(ex):
+    ex._network = _Refuses()
+    ex.apply_preset("crunode")
+    assert ex.ask_network() is None
+    assert "needs a simple closed curve" in ex.artists["proposal_text"].get_text()
+    assert "simple closed curve" in ex.status.value
+
+
+def test_the_default_network_is_built_lazily_and_kept(monkeypatch, small_network):
+    calls = []
+
+    def fake_paper_network():
+        calls.append(1)
+        return small_network
+
+    monkeypatch.setattr(explorer_module, "_SHARED_NETWORK", None)
+    monkeypatch.setattr("linkage_lab.network.paper_network", fake_paper_network)
+    ex = explore(backend="none")
+    other = explore(backend="none")
+    assert calls == []                               # building the explorer does not train anything
+    ex.ask_network()
+    ex.ask_network()
+    other.ask_network()
+    assert calls == [1]                              # built once, then kept in memory
+    ex.close()
+    other.close()
+
+
+# ---------------------------------------------------------------------------- rendering
+
+
+def test_inline_backend_puts_a_png_into_the_output_widget():
+    ex = explore(backend="inline")
+    try:
+        (first,) = ex.output.outputs
+        png = base64.b64decode(first["data"]["image/png"])
+        assert png.startswith(b"\x89PNG")
+        ex.controls["crank_angle"].value = 90
+        (second,) = ex.output.outputs
+        assert second["data"]["image/png"] != first["data"]["image/png"]
+    finally:
+        ex.close()
+
+
+def test_bitmap_text_looks_like_text():
+    """The cached-bitmap text draws the same pixels as matplotlib's own text."""
+    images = []
+    for cls in (explorer_module.Text, explorer_module._BitmapText):
+        fig = Figure(figsize=(3, 1), dpi=100)
+        FigureCanvasAgg(fig)
+        fig.add_artist(cls(0.1, 0.3, "crank-rocker: yes\nμ 32.2°", transform=fig.transFigure, fontsize=11,
+                           bbox=dict(facecolor="yellow", pad=2)))
+        fig.canvas.draw()
+        images.append(np.asarray(fig.canvas.buffer_rgba())[..., :3].astype(int))
+    plain, cached = images
+    assert (plain != 255).any()
+    assert np.mean(np.abs(plain - cached)) < 1.0     # identical but for sub-pixel placement
+
+
+def test_draws_and_repeats_quickly_enough_to_be_live(ex):
+    """Not the benchmark (benchmarks/bench_explorer.py): a guard against a tenfold regression."""
+    import time
+
+    ex.figure.canvas.draw()
+    times = []
+    for k in range(5):
+        start = time.perf_counter()
+        ex.controls["r1"].value = 2.5 + 0.05 * k
+        ex.figure.canvas.draw()
+        times.append(time.perf_counter() - start)
+    assert np.median(times) < 0.5
