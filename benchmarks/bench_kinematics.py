@@ -43,20 +43,22 @@ TARGET_ATLAS_GB = 2.0
 # --------------------------------------------------------------------------- helpers
 
 def timings(func, repeats, warmup=1):
-    """Wall times (s) of ``repeats`` calls of ``func()`` after ``warmup`` untimed calls."""
+    """Wall and process-CPU times (s) of ``repeats`` calls of ``func()`` after ``warmup`` untimed calls."""
     for _ in range(warmup):
         func()
-    out = []
+    wall, cpu = [], []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        c0, t0 = time.process_time(), time.perf_counter()
         func()
-        out.append(time.perf_counter() - t0)
-    return np.array(out)
+        wall.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
+    return np.array(wall), np.array(cpu)
 
 
 def stats(times):
-    return {"median": float(np.median(times)), "min": float(np.min(times)),
-            "p90": float(np.percentile(times, 90))}
+    wall, cpu = times
+    return {"median": float(np.median(wall)), "min": float(np.min(wall)),
+            "p90": float(np.percentile(wall, 90)), "cpu": float(np.median(cpu))}
 
 
 def fmt_time(seconds):
@@ -118,11 +120,13 @@ def print_throughput(results, n, repeats):
     rows = []
     for name, s in results.items():
         rows.append([name, fmt_time(s["median"]), fmt_time(s["min"]), fmt_time(s["p90"]),
-                     f"{s['median'] / n * 1e6:.1f}", f"{base / s['median']:.2f}x"])
+                     fmt_time(s["cpu"]), f"{s['median'] / n * 1e6:.1f}", f"{base / s['median']:.2f}x"])
     table(f"1. {n:,} crank-rockers, {N_POINTS} points, {2 * M} descriptors "
           f"(median/min/p90 of {repeats} runs after 1 warm-up)",
-          ["computation", "median", "min", "p90", "us/linkage", "speed vs plain"], rows,
-          notes=[f"'speed vs plain' = median of fourier_descriptors(coupler_curves(...)) single-threaded "
+          ["computation", "median", "min", "p90", "CPU median", "us/linkage", "speed vs plain"], rows,
+          notes=["median, min, p90 and us/linkage are wall-clock; 'CPU median' is the process CPU time "
+                 "(summed over threads), a check on how much a loaded machine inflated the wall times. "
+                 f"'speed vs plain' = median of fourier_descriptors(coupler_curves(...)) single-threaded "
                  f"divided by the row's median, same run. Target: curves + descriptors of {n:,} "
                  f"linkages in at most {TARGET_SECONDS} s median."])
 
