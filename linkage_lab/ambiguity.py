@@ -18,7 +18,8 @@ import numpy as np
 
 from .kinematics import _solve
 
-__all__ = ["cognate_twins", "canonical_params", "params_from_canonical", "descriptor_collisions"]
+__all__ = ["cognate_twins", "canonical_params", "params_from_canonical", "descriptor_collisions",
+           "CanonicalTargetRegressor"]
 
 
 def cognate_twins(params):
@@ -111,3 +112,28 @@ def descriptor_collisions(X, Y, descriptor_radius=0.02, dimension_gap=0.5):
     j = np.concatenate(neighbours) if len(neighbours) else np.empty(0, dtype=int)
     keep = (i < j) & (np.linalg.norm(Y[i, :4] - Y[j, :4], axis=1) > dimension_gap)
     return np.column_stack([i[keep], j[keep]])
+
+
+class CanonicalTargetRegressor:
+    """Wrap a regressor so that it learns :func:`canonical_params` instead of raw dimensions.
+
+    ``fit(X, Y)`` trains a clone of ``estimator`` on ``canonical_params(Y)``; ``predict``
+    returns ``(r1, r3, r4, r5, theta_c)`` again, so it drops in wherever the paper's network
+    does (``synthesize(..., network=...)``, :func:`linkage_lab.network.evaluate_network`).
+
+    Parameters
+    ----------
+    estimator : scikit-learn regressor with 6 outputs, e.g. ``make_paper_network()``
+    """
+
+    def __init__(self, estimator):
+        self.estimator = estimator
+
+    def fit(self, X, Y):
+        from sklearn.base import clone
+
+        self.estimator_ = clone(self.estimator).fit(X, canonical_params(Y))
+        return self
+
+    def predict(self, X):
+        return params_from_canonical(self.estimator_.predict(X))

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from .descriptors import fourier_descriptors
+from .errors import LinkageError
 from .kinematics import coupler_curves
 from .sampling import PAPER_RANGES, sample_crank_rockers
 
@@ -65,6 +66,9 @@ def linkage_descriptors(params, m=11, n_points=360, branch=-1, n_jobs=2, chunk_s
     mask : ndarray of shape (N,)
     """
     params = np.asarray(params, dtype=float)
+    chunk_size = int(chunk_size)
+    if chunk_size < 1:
+        raise LinkageError(f"chunk_size must be at least 1, got {chunk_size}")
 
     def one_chunk(start):
         block = params[start:start + chunk_size]
@@ -118,11 +122,14 @@ def _cache_path(kind, settings):
     return cache_dir() / f"{kind}-{digest}.npz"
 
 
-def _save_atomic(path, **arrays):
+def write_atomic(path, write):
+    """Write a file by ``write(file_object)`` to a temporary name, then rename it into place:
+    readers never see half a file, and a failed write leaves nothing behind."""
+    path = Path(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
     try:
         with os.fdopen(fd, "wb") as fh:
-            np.savez(fh, **arrays)
+            write(fh)
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
@@ -149,8 +156,17 @@ def _progress(total, enabled):
 
 
 def _build(kind, n, m, n_points, seed, ranges, cache, progress, chunk_size):
-    settings = {"n": int(n), "m": int(m), "n_points": int(n_points), "seed": seed, **ranges}
-    path = _cache_path(kind, settings)
+    n, chunk_size = int(n), int(chunk_size)
+    if n < 0:
+        raise LinkageError(f"n must be non-negative, got {n}")
+    if chunk_size < 1:
+        raise LinkageError(f"chunk_size must be at least 1, got {chunk_size}")
+    # sampling runs chunk by chunk, so the chunk size is part of what defines the data
+    settings = {"n": n, "m": int(m), "n_points": int(n_points), "chunk_size": chunk_size, **ranges}
+    cache = cache and isinstance(seed, (int, np.integer))   # a Generator's state has no key
+    if cache:
+        settings["seed"] = int(seed)
+        path = _cache_path(kind, settings)
     cached = _load(path) if cache else None
     if cached is not None:
         return Dataset(cached["X"], cached["Y"], int(cached["n_sampled"]), int(cached["n_excluded"]), settings)
@@ -168,7 +184,8 @@ def _build(kind, n, m, n_points, seed, ranges, cache, progress, chunk_size):
     Y = np.concatenate(ys) if ys else np.empty((0, 5))
     dataset = Dataset(X, Y, int(n), int(n - len(X)), settings)
     if cache:
-        _save_atomic(path, X=X, Y=Y, n_sampled=dataset.n_sampled, n_excluded=dataset.n_excluded)
+        write_atomic(path, lambda fh: np.savez(fh, X=X, Y=Y, n_sampled=dataset.n_sampled,
+                                              n_excluded=dataset.n_excluded))
     return dataset
 
 
@@ -243,6 +260,9 @@ def heldout_targets(n, seed=2024, n_points=(40, 200), ranges=None):
     from .curves import is_simple_curve
     from .kinematics import FourBar, coupler_curve
 
+    lo, hi = (int(k) for k in n_points)
+    if not 4 <= lo <= hi:
+        raise LinkageError(f"n_points must be a (low, high) pair with 4 <= low <= high, got {n_points!r}")
     rng = np.random.default_rng(seed)
     ranges = dict(PAPER_RANGES if ranges is None else ranges)
     targets = []
@@ -257,7 +277,7 @@ def heldout_targets(n, seed=2024, n_points=(40, 200), ranges=None):
             placed = FourBar.from_params(p).placed(
                 translation=complex(*rng.uniform(-50, 50, 2)), rotation=rng.uniform(0, 2 * np.pi),
                 scale=10 ** rng.uniform(-1, 2), mirror=bool(rng.integers(2)))
-            k = int(rng.integers(n_points[0], n_points[1] + 1))
+            k = int(rng.integers(lo, hi + 1))
             angles = np.sort(rng.uniform(0, 2 * np.pi, k))
             targets.append((placed.coupler_curve(angles=angles), placed))
     return targets

@@ -108,7 +108,7 @@ def _bend(z):
     turns = np.arctan2(dx * dyn - dy * dxn, dx * dxn + dy * dyn)           # Eq 11, in (-pi, pi]
     with np.errstate(invalid="ignore"):
         winding = np.rint(turns.sum(axis=1) / (2 * np.pi))
-    turning = np.where(ccw, -winding, winding)
+    turning = np.where(ccw, -winding, winding) + 0.0   # + 0.0: never print a turning number -0
     reason = np.full(len(z), "", dtype=object)
     reason[nonzero.sum(axis=1) < 4] = "it has fewer than 4 distinct points"
     not_simple = (reason == "") & (np.abs(turning) != 1)

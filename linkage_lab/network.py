@@ -23,12 +23,9 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 import pickle
-import tempfile
 import warnings
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 from sklearn.compose import TransformedTargetRegressor
@@ -37,7 +34,7 @@ from sklearn.neural_network import MLPRegressor
 from sklearn.pipeline import make_pipeline
 from sklearn.preprocessing import MinMaxScaler
 
-from .dataset import build_dataset, cache_dir
+from .dataset import build_dataset, cache_dir, write_atomic
 
 __all__ = ["make_paper_network", "train_paper_network", "paper_network", "predict_fourbars",
            "NetworkEvaluation", "evaluate_network", "learning_curve"]
@@ -108,10 +105,7 @@ def paper_network(n=5000, seed=0, cache=True, **kwargs):
     X, Y = build_dataset(n, seed=seed, cache=cache)
     net = train_paper_network(X, Y, **kwargs)
     if cache:
-        fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-        with os.fdopen(fd, "wb") as fh:
-            pickle.dump(net, fh)
-        os.replace(tmp, Path(path))
+        write_atomic(path, lambda fh: pickle.dump(net, fh))
     return net
 
 
@@ -159,14 +153,18 @@ class NetworkEvaluation:
         return ~np.isnan(self.descriptor_error)
 
     def summary(self):
-        """Medians over the test set, and the share of usable predictions."""
+        """Medians over the test set (NaN when no prediction is usable), and the share usable."""
+        def median(values):
+            usable = values[~np.isnan(values)]
+            return float(np.median(usable)) if usable.size else float("nan")
+
         return {
             "n": len(self.predicted),
             "usable": float(self.valid.mean()),
             "median_dimension_error": dict(zip(("r1", "r3", "r4", "r5", "theta_c"),
                                                np.median(self.dimension_error, axis=0).round(4).tolist())),
-            "median_descriptor_error": float(np.nanmedian(self.descriptor_error)),
-            "median_shape_distance": float(np.nanmedian(self.shape_distance)),
+            "median_descriptor_error": median(self.descriptor_error),
+            "median_shape_distance": median(self.shape_distance),
         }
 
 

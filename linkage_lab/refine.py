@@ -79,7 +79,8 @@ def _violations(r1, r2, r3, r4):
 
 def repair_crank_rocker(params):
     """The nearest-looking crank-rocker: lengths lifted above the crank, the r3-r4 dyad
-    stretched or evened until the crank turns fully. Leaves a crank-rocker unchanged.
+    stretched or evened until the crank turns fully with a safety margin of 0.01 crank
+    lengths. Leaves a crank-rocker clear of that margin unchanged.
 
     Parameters
     ----------

@@ -3,9 +3,11 @@
 The paper's phases ``alpha_k`` are folded into ``[0, pi/2]`` (Eqs 17-19), which identifies
 ``alpha`` with ``-alpha`` and ``alpha + pi``; and the phase of a harmonic with a tiny amplitude
 is noise. Both make plain Euclidean distance between descriptor vectors jumpy. The
-*shape embedding* ``A_k (cos 2 alpha_k, sin 2 alpha_k)`` is invariant to the same fold, loses
-nothing (``2 alpha`` in ``[0, pi]`` is recovered from its cosine) and weights each phase by its
-amplitude, so near shapes are near points.
+*shape embedding* ``A_k (cos 2 alpha_k, sin 2 alpha_k)`` is continuous across the fold of
+Eq 18 (``alpha -> alpha + pi``), loses nothing on folded phases (``2 alpha`` in ``[0, pi]`` is
+recovered from its cosine) and weights each phase by its amplitude, so near shapes are near
+points. (Under ``alpha -> -alpha`` only the cosine part is unchanged; folded phases never
+need it.)
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from functools import lru_cache
 
 import numpy as np
 from .dataset import build_atlas
+from .errors import LinkageError
 
 __all__ = ["shape_embedding", "Atlas", "default_atlas"]
 
@@ -69,6 +72,8 @@ class Atlas:
         distances : ndarray of shape (k,)
             In the shape embedding.
         """
+        if int(k) < 1:
+            raise LinkageError(f"k (the number of neighbours) must be at least 1, got {k}")
         k = min(int(k), len(self))
         dist, idx = self._index.kneighbors(shape_embedding(np.atleast_2d(descriptors)), k)
         return self.params[idx[0]], dist[0]

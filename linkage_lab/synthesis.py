@@ -110,8 +110,8 @@ class Synthesis:
             "proposal": fourbar_dict(self.proposal),
             "refined": fourbar_dict(self.refined),
             "grashof_type": self.grashof.name,
-            "errors": {
-                "descriptor_error": self.descriptor_error,
+            "errors": {   # NaN (a non-simple result) becomes None, JSON's null
+                "descriptor_error": None if np.isnan(self.descriptor_error) else self.descriptor_error,
                 "shape_distance": self.shape_distance,
                 "rms_point_error": self.rms_error,
                 "rms_point_error_relative": self.rms_error_relative,
@@ -155,8 +155,10 @@ def prepare_target(points, n_points=360):
         Too few points, NaN, all points on a line, or not a simple closed curve.
     """
     z = as_curve(points)
-    if z.size < MIN_POINTS:
-        raise CurveError(f"synthesis needs at least {MIN_POINTS} points along the closed curve, got {z.size}")
+    distinct = np.unique(np.round(z, 12)).size
+    if distinct < MIN_POINTS:
+        raise CurveError(f"synthesis needs at least {MIN_POINTS} distinct points along the closed curve, "
+                         f"got {distinct}")
     centre = complex(z.mean())
     radius = rms_radius(z)
     zn = (z - centre) / radius

@@ -122,7 +122,7 @@ def run_main(capsys, *args):
 
 
 @pytest.mark.parametrize("content, words", [
-    ("0,0\n1,0\n1,1\n0,1\n", ["at least 8 points", "got 4"]),
+    ("0,0\n1,0\n1,1\n0,1\n", ["at least 8 distinct points", "got 4"]),
     ("", ["no x,y points"]),
     ("x,y\n" + "\n".join(f"{i},{2 * i}" for i in range(12)), ["lie on a line"]),
     ("x,y\n0,0\n1,nan\n2,2\n", ["line 3", "finite"]),

@@ -268,14 +268,15 @@ def circle(n):
 
 
 @pytest.mark.parametrize("points, message", [
-    (circle(7), "at least 8 points"),
+    (circle(7), "at least 8 distinct points"),
     (np.where(np.arange(20) == 4, np.nan, circle(20)), "NaN"),
     (np.where(np.arange(20) == 9, np.inf, circle(20)), "infinite"),
     ((1 + 2j) * np.linspace(0, 1, 30), "line"),
     (np.sin(np.linspace(0, 2 * np.pi, 80, endpoint=False))
      + 1j * np.sin(2 * np.linspace(0, 2 * np.pi, 80, endpoint=False)), "not a simple closed curve"),
     (np.full(20, 3 + 4j), "distinct points"),
-    (np.tile(circle(5), 3), "simple"),                      # a pentagon traced three times
+    (np.tile(circle(5), 3), "distinct points"),             # a pentagon traced three times: 5 points
+    (np.tile(circle(9), 3), "simple"),                      # a 9-gon traced three times
     (np.zeros((10, 3)), "shape"),
 ])
 def test_bad_targets_raise_curve_error(run, points, message):
