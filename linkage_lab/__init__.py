@@ -1,7 +1,7 @@
 """linkage_lab: dimensional synthesis of four-bar linkages with Fourier descriptors.
 
 After Khan, Ullah & Al-Grafi, "Dimensional synthesis of mechanical linkages using artificial
-neural networks and Fourier descriptors", Mech. Sci. 6, 29-34, 2015.
+neural networks and Fourier descriptors", Mechanical Sciences 6, 2015.
 """
 
 from .curves import (
