@@ -72,10 +72,17 @@ def make_paper_network(hidden_layer_sizes=(22, 5, 5), alpha=1e-4, max_iter=1000,
 
 
 def train_paper_network(X, Y, **kwargs):
-    """Fit :func:`make_paper_network` on descriptors ``X`` and dimensions ``Y``; silence only
-    scikit-learn's iteration-limit warning (reaching max_iter is the paper's stopping rule too)."""
+    """Fit :func:`make_paper_network` on descriptors ``X`` and dimensions ``Y``.
+
+    Trains on one BLAS thread: the weights then do not depend on how many cores a machine
+    has (summation order changes the last bits, and 1000 quasi-Newton steps amplify them),
+    and for a network this small one thread is also the fastest. Only scikit-learn's
+    iteration-limit warning is silenced (reaching max_iter is the paper's stopping rule too).
+    """
+    from threadpoolctl import threadpool_limits
+
     net = make_paper_network(**kwargs)
-    with warnings.catch_warnings():
+    with warnings.catch_warnings(), threadpool_limits(limits=1):
         warnings.simplefilter("ignore", ConvergenceWarning)
         return net.fit(X, Y)
 
@@ -93,7 +100,7 @@ def paper_network(n=5000, seed=0, cache=True, **kwargs):
 
     mlp_settings = make_paper_network(**kwargs).regressor.steps[-1][1].get_params()
     key = json.dumps({"n": n, "seed": seed, "sklearn": sklearn.__version__, "version": __version__,
-                      **mlp_settings}, sort_keys=True, default=str)
+                      "blas_threads": 1, **mlp_settings}, sort_keys=True, default=str)
     path = cache_dir() / f"paper-network-{hashlib.sha256(key.encode()).hexdigest()[:16]}.pkl"
     if cache and path.exists():
         try:
