@@ -33,6 +33,8 @@ LOWER = np.array([1.0 + 1e-3, 1.0 + 1e-3, 1.0 + 1e-3, 1e-2, -np.inf])
 UPPER = np.array([60.0, 60.0, 60.0, 60.0, np.inf])
 #: Margin kept from the dead-centre (change-point) boundary, in crank lengths.
 MARGIN = 1e-3
+#: A Levenberg-Marquardt step may try absurd lengths; their logarithms are clipped here.
+LOG_LENGTH_LIMIT = 20.0
 #: Residual given to each descriptor of a trial linkage that does not trace a simple curve.
 INFEASIBLE = 1.0
 
@@ -163,7 +165,7 @@ def refine_descriptors(params, target_descriptors, objective="paper", m=11, n_po
 def _unpack(x):
     """(O2, O4, r2, r3, r4, r5, theta_c) from the search vector; lengths are searched as logs."""
     x = np.asarray(x)
-    r2, r3, r4, r5 = np.exp(x[4:8])
+    r2, r3, r4, r5 = np.exp(np.clip(x[4:8], -LOG_LENGTH_LIMIT, LOG_LENGTH_LIMIT))
     return complex(x[0], x[1]), complex(x[2], x[3]), r2, r3, r4, r5, x[8]
 
 
@@ -171,7 +173,8 @@ def _point_residuals(x, z, branch, penalty, scale):
     """Residuals of :func:`refine_points` for rows of search vectors ``x`` (K, 9 + N)."""
     col = (slice(None), None)
     O2, O4 = (x[:, 0] + 1j * x[:, 1])[col], (x[:, 2] + 1j * x[:, 3])[col]
-    r2, r3, r4, r5 = (np.exp(x[:, k])[col] for k in range(4, 8))
+    lengths = np.exp(np.clip(x[:, 4:8], -LOG_LENGTH_LIMIT, LOG_LENGTH_LIMIT))
+    r2, r3, r4, r5 = (lengths[:, k][col] for k in range(4))
     P = coupler_points(O2, O4, r2, r3, r4, r5, x[:, 8][col], branch, x[:, 9:], clip=True)
     gap = P - z
     hinge = np.maximum(_violations(np.abs(O4 - O2)[:, 0], r2[:, 0], r3[:, 0], r4[:, 0]), 0) / scale
