@@ -369,6 +369,13 @@ def superpose(curve, reference, mirror=False):
     so that the lengths (perimeters) match. The axes fix the rotation only up to 180 degrees;
     the better of the two fits (smaller RMS gap, see :func:`distances_to_curve`) is taken.
 
+    Parameters
+    ----------
+    curve, reference : complex (n,) or real (n, 2)
+    mirror : bool or "best", default False
+        True lays the mirror image of ``curve``; "best" tries both and keeps the better fit
+        (the paper's "flipping the four-bar", section 4).
+
     Returns
     -------
     complex ndarray
@@ -376,15 +383,16 @@ def superpose(curve, reference, mirror=False):
     """
     z = as_curve(curve)
     ref = as_curve(reference)
-    c_z, m_z, len_z = _wire_moments(np.conj(z) if mirror else z)
     c_r, m_r, len_r = _wire_moments(ref)
-    base = (np.conj(z) if mirror else z) - c_z
-    rotation = np.exp(0.5j * (np.angle(m_r) - np.angle(m_z)))
     fits = []
-    for turn in (rotation, -rotation):
-        placed = c_r + turn * base * (len_r / len_z)
-        gap = np.sqrt(np.mean(distances_to_curve(placed, ref) ** 2))
-        fits.append((gap, placed))
+    for flip in (False, True) if mirror == "best" else (bool(mirror),):
+        base = np.conj(z) if flip else z
+        c_z, m_z, len_z = _wire_moments(base)
+        rotation = np.exp(0.5j * (np.angle(m_r) - np.angle(m_z)))
+        for turn in (rotation, -rotation):
+            placed = c_r + turn * (base - c_z) * (len_r / len_z)
+            gap = np.sqrt(np.mean(distances_to_curve(placed, ref) ** 2))
+            fits.append((gap, placed))
     return min(fits, key=lambda f: f[0])[1]
 
 

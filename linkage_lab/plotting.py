@@ -131,7 +131,7 @@ class _LinkageArtists:
                               solid_capstyle="round", zorder=4, gid="crank")
         self.rocker, = ax.plot(nan2, nan2, color=LINK_COLOR, lw=lw, alpha=alpha,
                                solid_capstyle="round", zorder=4, gid="rocker")
-        self.coupler = Polygon(np.zeros((3, 2)), closed=True, facecolor=COUPLER_FILL,
+        self.coupler = Polygon(np.full((3, 2), np.nan), closed=True, facecolor=COUPLER_FILL,
                                alpha=0.3 if light else 0.5, edgecolor=LINK_COLOR,
                                lw=lw * 0.6, zorder=3, gid="coupler")
         ax.add_patch(self.coupler)

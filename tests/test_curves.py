@@ -498,6 +498,16 @@ def test_superpose_picks_the_better_of_the_180_degree_alternatives():
         assert rms_point_error(flipped, teardrop) > 0.1
 
 
+@pytest.mark.parametrize("mirrored", [False, True])
+def test_superpose_best_mirror_finds_the_mirror_image_only_when_needed(mirrored):
+    chiral = coupler_curve(FourBar(2.9587, 3.4723, 3.5771, 3.3454, 3.3771))  # Table 2, example 1
+    moved = 3 - 2j + 1.5 * np.exp(0.7j) * (np.conj(chiral) if mirrored else chiral)
+    best = superpose(moved, chiral, mirror="best")
+    assert rms_point_error(best, chiral) < 1e-6
+    wrong = superpose(moved, chiral, mirror=not mirrored)
+    assert rms_point_error(wrong, chiral) > 1e-2
+
+
 def test_superpose_of_different_shapes_matches_centroid_and_length_only():
     placed = superpose(ELLIPSE * 3 + 5, BEAN)
     assert wire_centroid(placed) == pytest.approx(wire_centroid(BEAN), abs=1e-9)
