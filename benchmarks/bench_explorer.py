@@ -45,7 +45,8 @@ TARGET_MS = 50.0
 def sweeps(n_per_control):
     """Values each control runs through: small slider steps around Example 1, both directions,
     crossing into settings that cannot be assembled (r1, r4) and back."""
-    up_down = np.concatenate([np.linspace(0, 1, n_per_control // 2), np.linspace(1, 0, n_per_control - n_per_control // 2)])
+    half = n_per_control // 2
+    up_down = np.concatenate([np.linspace(0, 1, half), np.linspace(1, 0, n_per_control - half)])
     return {
         "r1": 2.9587 + 3.5 * up_down,              # up to 6.46: the crank stops turning past 6.05
         "r3": 3.4723 + 0.8 * up_down,

@@ -73,11 +73,18 @@ __all__ = ["explore", "Explorer", "Preset", "PRESETS", "PARAMETERS", "CONTROL_NA
 PARAMETERS = ("r1", "r3", "r4", "r5", "theta_c")
 #: The keys of :attr:`Explorer.controls`.
 CONTROL_NAMES = PARAMETERS + ("crank_angle", "branch")
-#: Slider limits: link lengths in crank lengths (example 3 needs r3 = 13.8), theta_c in radians.
+#: Slider limits: link lengths in crank lengths (example 3 needs r3 = 13.8), theta_c in radians
+#: (just beyond -pi and 2 pi). The sliders step by 0.0001 from limits with four decimals: the
+#: browser snaps a slider's value to that grid when it draws the slider, and sends it back, so
+#: the grid must hold the paper's four-decimal numbers (a step of 0.01 would turn example 1's
+#: r1 = 2.9587 into 2.96 the moment the explorer is displayed).
 LENGTH_LIMITS = (0.1, 15.0)
-THETA_C_LIMITS = (-math.pi, 2 * math.pi)
+THETA_C_LIMITS = (-3.1416, 6.2832)
+STEP = 0.0001
 #: Names :meth:`Explorer.apply_preset` understands besides the keys of :data:`PRESETS`.
 RANDOM, RESET = "random crank-rocker", "reset"
+#: The preset menu's entry for settings that are no preset.
+CUSTOM = ""
 
 
 @dataclass(frozen=True)
@@ -317,8 +324,9 @@ class Explorer:
                                  show_repeat=False)
         self.play_link = widgets.jslink((self.play, "value"), (self.controls["crank_angle"], "value"))
         self.preset_menu = widgets.Dropdown(
-            options=[("(your own)", None)] + [(p.label, key) for key, p in PRESETS.items()],
-            value=None, description="preset", layout=widgets.Layout(width="290px"))
+            options=[("(your own)", CUSTOM)] + [(p.label, key) for key, p in PRESETS.items()],
+            value=CUSTOM, description="preset", layout=widgets.Layout(width="290px"))
+
         def button(description, icon, tooltip, **kwargs):
             return widgets.Button(description=description, icon=icon, tooltip=tooltip,
                                   layout=widgets.Layout(width="auto"), **kwargs)
@@ -359,7 +367,7 @@ class Explorer:
 
         def length(name, label):
             return widgets.FloatSlider(value=values[name], min=LENGTH_LIMITS[0], max=LENGTH_LIMITS[1],
-                                       step=0.01, description=label, readout_format=".4f",
+                                       step=STEP, description=label, readout_format=".4f",
                                        continuous_update=True, style=style, layout=layout)
 
         return {
@@ -368,7 +376,7 @@ class Explorer:
             "r4": length("r4", "r4 rocker"),
             "r5": length("r5", "r5 = |AP|"),
             "theta_c": widgets.FloatSlider(value=values["theta_c"], min=THETA_C_LIMITS[0],
-                                           max=THETA_C_LIMITS[1], step=0.01, description="θc (rad)",
+                                           max=THETA_C_LIMITS[1], step=STEP, description="θc (rad)",
                                            readout_format=".4f", style=style, layout=layout),
             "crank_angle": widgets.IntSlider(value=int(values["crank_angle"]), min=0, max=359, step=1,
                                              description="crank θ2 (°)", style=style, layout=layout),
@@ -526,9 +534,9 @@ class Explorer:
             params = sample_crank_rockers(1, seed=rng)[0]
             values = {**dict(zip(PARAMETERS, params.round(4).tolist())), "branch": -1}
             note = f"random crank-rocker no. {self._random_draws} (seed {self.seed})"
-            key = None
+            key = CUSTOM
         elif name == RESET:
-            values, note, key = dict(self.initial_values), "back to the start", None
+            values, note, key = dict(self.initial_values), "back to the start", CUSTOM
         elif name in PRESETS:
             values, note, key = PRESETS[name].values, PRESETS[name].note, name
         else:
@@ -547,17 +555,20 @@ class Explorer:
             self._holding = False
 
     def _on_preset_menu(self, change):
-        if not self._holding and change["new"] is not None:
+        if not self._holding and change["new"] != CUSTOM:
             self.apply_preset(change["new"])
 
     def _on_control(self, change):
         if self._holding:
             return
+        old, new = change["old"], change["new"]
+        if isinstance(new, float) and abs(new - old) <= 1e-9 * max(1.0, abs(old)):
+            return  # the browser snapping a value onto the slider's grid: rounding, not a move
         if change["owner"] is self.controls["crank_angle"]:
             self._update_pose()
             self._redraw()
             return
-        self._set_menu(None)
+        self._set_menu(CUSTOM)
         self._shape_changed()
 
     # ------------------------------------------------------------------ recompute

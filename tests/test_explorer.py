@@ -209,9 +209,32 @@ def test_moving_a_slider_leaves_the_preset(ex):
     ex.apply_preset("straight line")
     assert ex.preset_menu.value == "straight line"
     ex.controls["r5"].value = 4.0
-    assert ex.preset_menu.value is None
+    assert ex.preset_menu.value == ""
     ex.preset_menu.value = "straight line"           # choosing it again loads it again
     assert ex.controls["r5"].value == 5.0
+
+
+def test_the_browser_snapping_a_value_to_the_slider_grid_is_not_a_move(ex):
+    """Displaying a slider, the browser snaps its value onto the step grid and sends it back
+    (2.9587 -> 2.9587000000000003): that must neither recompute nor leave the preset."""
+    ex.apply_preset("example 1")
+    positions = ex.positions
+    ex.controls["r1"].value = 2.9587000000000003
+    ex.controls["theta_c"].value = 3.3771 - 4e-16
+    assert ex.positions is positions and ex.preset_menu.value == "example 1"
+    ex.controls["r1"].value = 2.9588                 # one step of the slider is a move
+    assert ex.positions is not positions and ex.preset_menu.value == ""
+
+
+def test_slider_grid_holds_the_four_decimal_presets(ex):
+    for name in PARAMETERS:
+        control = ex.controls[name]
+        assert control.step == 0.0001
+        for preset in PRESETS.values():
+            value = dict(zip(PARAMETERS, preset.params))[name]
+            k = (value - control.min) / control.step
+            assert abs(k - round(k)) < 1e-6, (name, value)
+            assert control.min <= value <= control.max
 
 
 def test_paper_examples_are_the_published_numbers():
