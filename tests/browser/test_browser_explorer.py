@@ -4,7 +4,7 @@ Starts JupyterLab on loopback with a token, serving a temporary copy of
 ``notebooks/07_classroom_explorer.ipynb`` (the committed notebook is never touched), opens it
 in Debian's Chromium driven by playwright, runs all cells from the Run menu, waits for the
 explorer widget, moves the crank-angle slider with the keyboard and checks that the figure
-changed and that no cell printed an error.
+changed, presses Play and checks that the crank turns, and that no cell printed an error.
 
 Needs ``/usr/bin/chromium`` (``.ci/install_browser.sh``) and the ``playwright`` package
 (environment.txt). Without them the test is skipped, unless the environment variable ``CI`` is
@@ -236,6 +236,18 @@ def test_explorer_runs_in_jupyterlab_and_follows_the_keyboard(request, tmp_path)
             _save(page, tmp_path, "explorer_after.png")
             assert after_src != before_src
             assert figure.screenshot() != before_pixels          # and what is on screen changed
+
+            # the Play button turns the crank in the live kernel (linked in the browser)
+            play_buttons = explorer.locator(".widget-play button:visible")     # play (pause), stop
+            play_buttons.first.click()
+            page.wait_for_function(
+                """([root, readout, before]) => {
+                    const img = root.querySelector('.jp-OutputArea .jp-RenderedImage img');
+                    return readout.textContent.trim() !== '5' && img !== null && img.src !== before;
+                }""",
+                arg=[explorer.element_handle(), readout.element_handle(), after_src], timeout=FIGURE_CHANGE_S * 1000)
+            play_buttons.last.click()                         # stop
+            _save(page, tmp_path, "explorer_playing.png")
 
             # no error output anywhere in the notebook
             stderr = page.locator('.jp-OutputArea-output[data-mime-type="application/vnd.jupyter.stderr"]')
