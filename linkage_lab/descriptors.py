@@ -193,10 +193,11 @@ def _series(bend, m):
     w = np.exp(-1j * t)
     power = w.copy()
     c = np.empty((N, m), dtype=complex)
+    c_parts = c.view(float).reshape(N, m, 2)         # (real, imaginary) of each c_k, in place
     turns = bend.turns[:, None, :]
     for k in range(m):  # m (about 11) vectorised passes over all curves and points
         # c_k = sum_i dphi_i exp(-i k t_i), as a batched (1, n) @ (n, 2) product
-        c[:, k] = np.matmul(turns, power.view(float).reshape(N, n, 2)).reshape(N, 2) @ [1, 1j]
+        c_parts[:, k, :] = np.matmul(turns, power.view(float).reshape(N, n, 2))[:, 0, :]
         power *= w
     k_pi = np.arange(1, m + 1) * np.pi
     # c_k = sum dphi (cos - i sin): Eq 13 a_k = Im c_k / (k pi); Eq 14 b_k = Re c_k / (k pi)
