@@ -95,19 +95,33 @@ def load():
 
 # --------------------------------------------------------------------------- 1. throughput
 
+CURVES = "coupler_curves (curves only)"
+DESCRIPTORS = "fourier_descriptors (descriptors only)"
+PLAIN = "fourier_descriptors(coupler_curves(...))"
+PLAIN_1 = "  the same, BLAS limited to 1 thread"
+JOBS_1 = "linkage_descriptors(n_jobs=1)"
+JOBS_2 = "linkage_descriptors(n_jobs=2)  [package path]"
+
+
+def single_threaded(func):
+    """``func()`` with numpy's BLAS held to one thread (threadpoolctl, a scikit-learn dependency)."""
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError:
+        return func()
+    with threadpool_limits(1):
+        return func()
+
+
 def bench_throughput(params, repeats):
     curves = coupler_curves(params, N_POINTS)
     cases = [
-        ("coupler_curves (curves only, 1 thread)",
-         lambda: coupler_curves(params, N_POINTS)),
-        ("fourier_descriptors (descriptors only, 1 thread)",
-         lambda: fourier_descriptors(curves, M)),
-        ("fourier_descriptors(coupler_curves(...)), 1 thread",
-         lambda: fourier_descriptors(coupler_curves(params, N_POINTS), M)),
-        ("linkage_descriptors(n_jobs=1)",
-         lambda: linkage_descriptors(params, m=M, n_points=N_POINTS, n_jobs=1)),
-        ("linkage_descriptors(n_jobs=2)  [package path]",
-         lambda: linkage_descriptors(params, m=M, n_points=N_POINTS, n_jobs=2)),
+        (CURVES, lambda: coupler_curves(params, N_POINTS)),
+        (DESCRIPTORS, lambda: fourier_descriptors(curves, M)),
+        (PLAIN, lambda: fourier_descriptors(coupler_curves(params, N_POINTS), M)),
+        (PLAIN_1, lambda: single_threaded(lambda: fourier_descriptors(coupler_curves(params, N_POINTS), M))),
+        (JOBS_1, lambda: linkage_descriptors(params, m=M, n_points=N_POINTS, n_jobs=1)),
+        (JOBS_2, lambda: linkage_descriptors(params, m=M, n_points=N_POINTS, n_jobs=2)),
     ]
     results = {}
     for name, func in cases:
@@ -116,7 +130,7 @@ def bench_throughput(params, repeats):
 
 
 def print_throughput(results, n, repeats):
-    base = results["fourier_descriptors(coupler_curves(...)), 1 thread"]["median"]
+    base = results[PLAIN]["median"]
     rows = []
     for name, s in results.items():
         rows.append([name, fmt_time(s["median"]), fmt_time(s["min"]), fmt_time(s["p90"]),
@@ -125,8 +139,9 @@ def print_throughput(results, n, repeats):
           f"(median/min/p90 of {repeats} runs after 1 warm-up)",
           ["computation", "median", "min", "p90", "CPU median", "us/linkage", "speed vs plain"], rows,
           notes=["median, min, p90 and us/linkage are wall-clock; 'CPU median' is the process CPU time "
-                 "(summed over threads), a check on how much a loaded machine inflated the wall times. "
-                 f"'speed vs plain' = median of fourier_descriptors(coupler_curves(...)) single-threaded "
+                 "(summed over threads): above the wall time where numpy's BLAS (OpenBLAS) used a second "
+                 "core by itself, even without a thread pool; far below it when the machine was loaded. "
+                 f"'speed vs plain' = median of {PLAIN} "
                  f"divided by the row's median, same run. Target: curves + descriptors of {n:,} "
                  f"linkages in at most {TARGET_SECONDS} s median."])
 
@@ -206,9 +221,9 @@ def print_pylinkage(res, n):
     pl = res["pl"]
     best_key = min(pl, key=lambda k: pl[k]["per_linkage"])
     best = pl[best_key]["per_linkage"]
-    ll_curves = res["ll"]["coupler_curves (curves only, 1 thread)"]["median"]
-    ll_both = res["ll"]["linkage_descriptors(n_jobs=2)  [package path]"]["median"]
-    ll_plain = res["ll"]["fourier_descriptors(coupler_curves(...)), 1 thread"]["median"]
+    ll_curves = res["ll"][CURVES]["median"]
+    ll_both = res["ll"][JOBS_2]["median"]
+    ll_plain = res["ll"][PLAIN]["median"]
     try:
         import numba  # noqa: F401
         numba_note = "numba is installed, so step_fast is JIT-compiled"
@@ -259,7 +274,7 @@ def print_pylinkage(res, n):
             f"{best * n / ll_curves:.0f}x"],
            [f"curves + descriptors (ll n_jobs=2), {n:,} linkages", fmt_time(best * n), fmt_time(ll_both),
             f"{best * n / ll_both:.0f}x"],
-           [f"curves + descriptors (ll plain, 1 thread), {n:,} linkages", fmt_time(best * n),
+           [f"curves + descriptors (ll plain), {n:,} linkages", fmt_time(best * n),
             fmt_time(ll_plain), f"{best * n / ll_plain:.0f}x"],
            [f"curves only, the same {n_sub} linkages (both measured)", fmt_time(best * n_sub),
             fmt_time(res["sub_curves"]["median"]), f"{sub_ratio_c:.0f}x"],
@@ -359,12 +374,13 @@ def main(argv=None):
     if atlas is not None:
         print_atlas(atlas, args.atlas_n)
 
-    both = results["linkage_descriptors(n_jobs=2)  [package path]"]["median"]
-    plain = results["fourier_descriptors(coupler_curves(...)), 1 thread"]["median"]
+    both, plain, plain_1 = (results[k]["median"] for k in (JOBS_2, PLAIN, PLAIN_1))
     rows = [[f"{N_LINKAGES:,} curves + descriptors, package path (n_jobs=2)", f"<= {TARGET_SECONDS} s",
              fmt_time(both), "yes" if both <= TARGET_SECONDS else "NO"],
-            [f"{N_LINKAGES:,} curves + descriptors, plain 1 thread", f"<= {TARGET_SECONDS} s",
-             fmt_time(plain), "yes" if plain <= TARGET_SECONDS else "NO"]]
+            [f"{N_LINKAGES:,} curves + descriptors, plain", f"<= {TARGET_SECONDS} s",
+             fmt_time(plain), "yes" if plain <= TARGET_SECONDS else "NO"],
+            [f"{N_LINKAGES:,} curves + descriptors, plain, BLAS 1 thread", f"<= {TARGET_SECONDS} s",
+             fmt_time(plain_1), "yes" if plain_1 <= TARGET_SECONDS else "NO"]]
     if ratios is not None:
         rows += [["speed-up over pylinkage, curves only", f">= {TARGET_RATIO:g}x", f"{ratios[0]:.0f}x",
                   "yes" if ratios[0] >= TARGET_RATIO else "NO"],
