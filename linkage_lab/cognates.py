@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .errors import UnassemblableError
 from .kinematics import FourBar, PlacedFourBar, joint_positions
 
 __all__ = ["cognates", "cognate_crank_offsets"]
@@ -73,7 +74,8 @@ def cognates(linkage):
     pos = joint_positions(original, angles=[0.0])
     A, B = pos.A[0], pos.B[0]
     if np.isnan(B):
-        raise ValueError("the linkage must assemble at crank angle 0 to build its cognates")
+        raise UnassemblableError(f"the linkage {original} does not assemble at crank angle 0; "
+                                 "its cognates are built from that position")
     a, b, c = A - O2, B - A, B - O4
     # cognate 2: crank pin A2 = O2 + w b, coupler pin C = A2 + w a, tracer P = A2 + a
     A2, C2 = O2 + w * b, O2 + w * b + w * a
@@ -98,7 +100,7 @@ def cognate_crank_offsets(linkage):
 
     Notes
     -----
-    Cognate 2's input link is ``w b``, parallel to the original coupler, so its angle is not a
-    fixed offset of t; its positions follow from the original's joints.
+    Cognate 2's input link is ``w b = P - A``, parallel to A->P on the original coupler, so
+    its angle is not a fixed offset of t; its positions follow from the original's joints.
     """
     return float(np.angle(1 - _ratio(_as_placed(linkage))))
