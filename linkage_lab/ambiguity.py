@@ -15,6 +15,7 @@ which returns real linkages instead of averages.
 from __future__ import annotations
 
 import numpy as np
+from sklearn.base import BaseEstimator, RegressorMixin, clone
 
 from .kinematics import _solve
 
@@ -114,7 +115,7 @@ def descriptor_collisions(X, Y, descriptor_radius=0.02, dimension_gap=0.5):
     return np.column_stack([i[keep], j[keep]])
 
 
-class CanonicalTargetRegressor:
+class CanonicalTargetRegressor(RegressorMixin, BaseEstimator):
     """Wrap a regressor so that it learns :func:`canonical_params` instead of raw dimensions.
 
     ``fit(X, Y)`` trains a clone of ``estimator`` on ``canonical_params(Y)``; ``predict``
@@ -130,8 +131,6 @@ class CanonicalTargetRegressor:
         self.estimator = estimator
 
     def fit(self, X, Y):
-        from sklearn.base import clone
-
         self.estimator_ = clone(self.estimator).fit(X, canonical_params(Y))
         return self
 

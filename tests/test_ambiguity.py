@@ -131,6 +131,10 @@ def test_canonical_target_regressor_learns_the_canonical_targets():
     # one nearest neighbour on the training set returns its canonical target
     assert np.abs(_wrapped(predicted - params_from_canonical(canonical_params(Y[:7])))).max() < 1e-12
     assert np.all(predicted[:, 1] <= predicted[:, 2])
+    from sklearn.base import clone
+
+    unfitted = clone(CanonicalTargetRegressor(LinearRegression()))   # the estimator contract
+    assert isinstance(unfitted.estimator, LinearRegression)
     linear = CanonicalTargetRegressor(LinearRegression()).fit(X, Y)
     assert linear.estimator_.predict(X[:3]).shape == (3, 6)
     assert linear.predict(X[:3]).shape == (3, 5)
