@@ -139,8 +139,8 @@ def print_throughput(results, n, repeats):
           f"(median/min/p90 of {repeats} runs after 1 warm-up)",
           ["computation", "median", "min", "p90", "CPU median", "us/linkage", "speed vs plain"], rows,
           notes=["median, min, p90 and us/linkage are wall-clock; 'CPU median' is the process CPU time "
-                 "(summed over threads): above the wall time where numpy's BLAS (OpenBLAS) used a second "
-                 "core by itself, even without a thread pool; far below it when the machine was loaded. "
+                 "summed over threads: well below the wall time means the machine was loaded; above it, that "
+                 "more than one core worked (the BLAS row holds OpenBLAS to one thread to rule that out). "
                  f"'speed vs plain' = median of {PLAIN} "
                  f"divided by the row's median, same run. Target: curves + descriptors of {n:,} "
                  f"linkages in at most {TARGET_SECONDS} s median."])
