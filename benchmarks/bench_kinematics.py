@@ -333,7 +333,7 @@ def print_atlas(res, n):
              ["kept / excluded (not simple)", f"{res['kept']:,} / {res['excluded']:,}"]]
     table(f"3. build_atlas({n:,}, cache=False) in a fresh subprocess (chunks of 20,000)",
           ["quantity", "value"], rows,
-          notes=[f"One run (it takes minutes), started before the other benchmarks so that the child's "
+          notes=[f"One run (about 30 s on this machine), started before the other benchmarks so that the child's "
                  f"ru_maxrss (which Linux carries over from the parent at fork/exec) is not inflated by them; "
                  f"VmHWM is the peak of the child's own image. Target: at most {TARGET_ATLAS_GB:g} GB peak. "
                  f"Before: {res['load_before']}; after: {res['load_after']}."])
