@@ -195,3 +195,11 @@ def test_cognates_at_put_all_three_tracer_points_on_the_original(t):
     P = [joint_positions(linkage, angles=[angle]).P[0] for linkage, angle in posed]
     assert posed[0][1] == t
     assert abs(P[1] - P[0]) < 1e-8 and abs(P[2] - P[0]) < 1e-8
+
+
+@pytest.mark.parametrize("angle", [float("nan"), float("inf"), "1.0", None, True])
+def test_cognates_at_refuses_a_crank_angle_that_is_not_a_finite_number(angle):
+    from linkage_lab.core.cognates import cognates_at
+    from linkage_lab.errors import LinkageLabError
+    with pytest.raises(LinkageLabError, match="crank_angle"):
+        cognates_at(PAPER_EXAMPLES["example 2"], angle)

@@ -947,3 +947,36 @@ def test_align_undoes_any_similarity(rotation, scale, offset, mirror):
     bean = np.cos(t) + 0.3 * np.cos(2 * t) + 1j * (0.6 * np.sin(t) + 0.1 * np.sin(3 * t))
     moved = offset + scale * np.exp(1j * rotation) * (np.conj(bean) if mirror else bean)
     np.testing.assert_allclose(align(moved, bean), bean, atol=1e-7)
+
+
+# ----------------------------------------------------------------------------- bad input of the measures
+@pytest.mark.parametrize("bad, message", [
+    (np.array([np.nan, 1 + 1j]), "NaN or infinite"),
+    (np.array([], dtype=complex), "at least 1 point is needed"),
+    ("abc", "numeric array"),
+    ([[1, 2, 3]], "shape"),
+])
+def test_centroid_and_rms_radius_refuse_what_is_not_finite_points(bad, message):
+    from linkage_lab.curves.measures import centroid
+    for measure in (centroid, rms_radius):
+        with pytest.raises(CurveError, match=message):
+            measure(bad)
+
+
+def test_centroid_of_xy_columns_is_the_mean_point():
+    from linkage_lab.curves.measures import centroid
+    assert centroid([[0, 0], [2, 0], [2, 2], [0, 2]]) == 1 + 1j   # columns, not the mean of 8 numbers
+    assert centroid(np.array([1 + 1j, 3 + 5j])) == 2 + 3j
+
+
+@pytest.mark.parametrize("samples, reference, message", [
+    ([0, 1, 1j], [0, 1], "3 samples and 2 reference"),
+    ([0, 1, np.nan], [0, 1, 2], "NaN or infinite"),
+    ([2j, 2j, 2j], [0, 1, 1j], "samples are all one point"),
+    ([0, 1, 1j], [5, 5, 5], "reference are all one point"),
+    ([0], [0], "at least 2 points"),
+])
+def test_procrustes_refuses_points_that_fix_no_similarity(samples, reference, message):
+    from linkage_lab.curves.alignment import procrustes
+    with pytest.raises(CurveError, match=message):
+        procrustes(np.asarray(samples, dtype=complex), np.asarray(reference, dtype=complex))

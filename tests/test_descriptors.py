@@ -695,3 +695,28 @@ def test_a_batch_larger_than_a_chunk_matches_curve_by_curve():
 def test_an_empty_batch_gives_no_rows():
     out, mask = fourier_descriptors(np.empty((0, 50), dtype=complex), return_mask=True)
     assert out.shape == (0, 22) and mask.shape == (0,)
+
+
+@pytest.mark.parametrize("amplitudes, phases, message", [
+    ([1.0, 2.0], [1.0], "one shape"),
+    ([], [], "m >= 1"),
+    (["a"], [1.0], "real numbers"),
+])
+def test_normalise_phases_refuses_mismatched_or_non_numeric_input(amplitudes, phases, message):
+    from linkage_lab.descriptors.zahn_roskies import normalise_phases
+    with pytest.raises(CurveError, match=message):
+        normalise_phases(amplitudes, phases)
+
+
+def test_normalise_phases_keeps_a_nan_row_as_nan_and_the_others_exact():
+    from linkage_lab.descriptors.zahn_roskies import normalise_phases
+    folded = normalise_phases([[1.0, 0.5], [np.nan, 1.0]], [[0.3, 0.6], [0.1, 0.2]])
+    assert folded[0] == pytest.approx([0.0, 0.0], abs=1e-12)
+    assert np.isnan(folded[1]).all()
+
+
+@pytest.mark.parametrize("descriptors", [[1.0, 2.0, 3.0], [], "ab"])
+def test_shape_embedding_refuses_what_is_not_amplitudes_then_phases(descriptors):
+    from linkage_lab.descriptors.zahn_roskies import shape_embedding
+    with pytest.raises(CurveError, match="descriptors must"):
+        shape_embedding(descriptors)

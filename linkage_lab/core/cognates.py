@@ -25,6 +25,7 @@ import dataclasses
 import numpy as np
 
 from ..errors import UnassemblableError
+from .checks import check_angle
 from .linkage import PlacedFourBar, check_linkage
 from .motion import joint_positions
 
@@ -141,7 +142,7 @@ def cognates_at(linkage, crank_angle):
     linkage : FourBar or PlacedFourBar
         The original.
     crank_angle : float
-        The original's crank angle t, in radians.
+        The original's crank angle t, in radians (finite).
 
     Returns
     -------
@@ -163,6 +164,7 @@ def cognates_at(linkage, crank_angle):
     >>> bool(abs(P[1] - P[0]) < 1e-9 and abs(P[2] - P[0]) < 1e-9)
     True
     """
+    crank_angle = check_angle("crank_angle", crank_angle)
     family = cognates(linkage)
     original = joint_positions(family[0], angles=[crank_angle])
     angle_2 = float(np.angle(original.P[0] - original.A[0]))

@@ -10,8 +10,9 @@ from scipy import optimize
 
 from ..core.checks import check_flag, check_size
 from ..core.similarity import Similarity
+from ..errors import CurveError
 from .distances import distances_to_curve, rms_point_error
-from .input import as_curve
+from .input import as_curve, as_points
 from .measures import _unit_sized, principal_moments, rms_radius
 from .resampling import resample_by_arc_length
 
@@ -60,6 +61,12 @@ def procrustes(samples, reference, *, mirror=False, reverse=False):
         first of equals, in the order: as given, backwards, mirrored, mirrored backwards).
         ``gap`` is ``sum |r0 - factor s0|**2 / sum |r0|**2``: 0 for a perfect fit, 1 for none.
 
+    Raises
+    ------
+    CurveError
+        If either holds NaN or inf or is not points, if they differ in length, or if the
+        samples or the reference are all one point (no similarity is then determined).
+
     See Also
     --------
     best_similarity : curves that do not correspond point by point.
@@ -71,6 +78,7 @@ def procrustes(samples, reference, *, mirror=False, reverse=False):
     >>> round(fit.gap, 12), complex(np.round(fit.factor, 12)), complex(np.round(fit.offset, 12)), fit.mirror
     (0.0, 2j, (5+0j), True)
     """
+    samples, reference = _corresponding(samples, reference)
     r0 = reference - reference.mean()
     norm_r = np.vdot(r0, r0).real
     best = None
@@ -85,6 +93,19 @@ def procrustes(samples, reference, *, mirror=False, reverse=False):
                 best = ProcrustesFit(gap, complex(factor), complex(reference.mean() - factor * c.mean()),
                                      flip, backwards)
     return best
+
+
+def _corresponding(samples, reference):
+    """:func:`procrustes`'s two point sets, checked: finite, of one length, neither all one point."""
+    samples = as_points(samples, "points", min_points=2)
+    reference = as_points(reference, "points", min_points=2)
+    if samples.size != reference.size:
+        raise CurveError(f"procrustes needs corresponding points: got {samples.size} samples and "
+                         f"{reference.size} reference points")
+    for name, z in (("samples", samples), ("reference", reference)):
+        if np.all(z == z[0]):
+            raise CurveError(f"procrustes: the {name} are all one point, which fixes no similarity")
+    return samples, reference
 
 
 def best_similarity(curve, reference, mirror=True, n_points=256):

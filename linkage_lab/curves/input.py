@@ -150,7 +150,8 @@ def _check_values(z, kind, min_points, finite, holds):
         return
     if kind == "points":
         if z.size < min_points:
-            raise CurveError(f"at least {min_points} points are needed, got {z.size}")
+            raise CurveError(f"at least {min_points} point{'' if min_points == 1 else 's'} "
+                             f"{'is' if min_points == 1 else 'are'} needed, got {z.size}")
         return
     if kind == "curve":
         count = count_distinct_points(z)

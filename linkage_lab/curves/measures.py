@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..core.magnitudes import largest_coordinate, rescaling_exponent, times_power_of_two
-from .input import as_curve_batch
+from .input import as_points
 
 __all__ = ["centroid", "rms_radius", "principal_moments"]
 
@@ -34,13 +34,24 @@ def centroid(curve):
 
     Parameters
     ----------
-    curve : complex array_like of shape (n,)
+    curve : complex array_like of shape (n,), or real of shape (n, 2) (x, y columns)
+        At least one point, all finite.
 
     Returns
     -------
     complex
+
+    Raises
+    ------
+    CurveError
+        For no points, NaN or inf, or what is not points (:func:`.input.as_points`).
+
+    Examples
+    --------
+    >>> centroid([[0, 0], [2, 0], [2, 2], [0, 2]])
+    (1+1j)
     """
-    w, exponent = _unit_sized(np.asarray(curve))
+    w, exponent = _unit_sized(as_points(curve, "points", min_points=1))
     return complex(times_power_of_two(w.mean(), exponent))
 
 
@@ -50,10 +61,16 @@ def rms_radius(curve):
     Parameters
     ----------
     curve : complex ndarray of shape (n,) or real ndarray of shape (n, 2)
+        At least one point, all finite.
 
     Returns
     -------
     float
+
+    Raises
+    ------
+    CurveError
+        For no points, NaN or inf, or what is not points (:func:`.input.as_points`).
 
     Examples
     --------
@@ -63,10 +80,7 @@ def rms_radius(curve):
     >>> round(rms_radius(np.column_stack([2 * np.cos(t), 2 * np.sin(t)])), 12)   # (x, y) columns
     2.0
     """
-    z = np.asarray(curve)
-    if not np.iscomplexobj(z):
-        z = as_curve_batch(z)[0].ravel()    # (n, 2) columns x, y: a curve, not 2n numbers
-    w, exponent = _unit_sized(z)
+    w, exponent = _unit_sized(as_points(curve, "points", min_points=1))
     return float(np.ldexp(_rms(np.abs(w - w.mean())), exponent))
 
 

@@ -35,7 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..core.checks import check_angles, check_count, check_flag, check_size, describe_value
+from ..core.checks import check_angles, check_count, check_flag, check_numbers, check_size, describe_value
 from ..core.magnitudes import rescaling_exponent
 from ..curves.input import as_curve_batch
 from ..curves.measures import principal_moments
@@ -344,15 +344,30 @@ def normalise_phases(amplitudes, phases):
     Parameters
     ----------
     amplitudes, phases : ndarray of shape (..., m)
+        Real numbers of one shape; a row holding NaN gives NaN (batches of descriptors keep
+        the rows of curves that could not be described).
 
     Returns
     -------
     ndarray of shape (..., m)
         Folded phases in ``[0, pi/2]``. The first harmonic with amplitude above
         ``ZERO_HARMONIC_RTOL`` times the largest is j, and ``alpha_j`` becomes 0.
+
+    Raises
+    ------
+    CurveError
+        For what is not real numbers, no harmonics, or two different shapes.
+
+    Examples
+    --------
+    >>> normalise_phases([1.0, 0.5], [0.3, 0.6]).round(12).tolist()
+    [0.0, 0.0]
     """
-    amplitudes = np.asarray(amplitudes, dtype=float)
-    phases = np.asarray(phases, dtype=float)
+    amplitudes = check_numbers("amplitudes", amplitudes, error=CurveError)
+    phases = check_numbers("phases", phases, error=CurveError)
+    if amplitudes.shape != phases.shape or amplitudes.ndim == 0 or amplitudes.shape[-1] == 0:
+        raise CurveError(f"amplitudes and phases must have one shape (..., m) with m >= 1, got "
+                         f"{amplitudes.shape} and {phases.shape}")
     m = phases.shape[-1]
     with np.errstate(invalid="ignore"):
         nonzero = amplitudes > ZERO_HARMONIC_RTOL * np.max(amplitudes, axis=-1, keepdims=True)
@@ -361,7 +376,7 @@ def normalise_phases(amplitudes, phases):
     alpha = np.mod(phases - np.arange(1, m + 1) * delta, 2 * np.pi)  # Eq 17
     alpha = np.where(alpha > np.pi, alpha - np.pi, alpha)            # Eq 18
     alpha = np.where(alpha > np.pi / 2, np.pi - alpha, alpha)        # Eq 19
-    return alpha
+    return np.where(np.isnan(amplitudes).any(axis=-1, keepdims=True), np.nan, alpha)
 
 
 def shape_embedding(descriptors):
@@ -378,6 +393,11 @@ def shape_embedding(descriptors):
     -------
     ndarray of shape (..., 2m)
 
+    Raises
+    ------
+    CurveError
+        For what is not real numbers, or a last axis of odd or zero length.
+
     Notes
     -----
     The phases ``alpha_k`` are folded into ``[0, pi/2]`` (Eqs 17-19), which identifies ``alpha``
@@ -393,7 +413,9 @@ def shape_embedding(descriptors):
     >>> shape_embedding([0.5, 0.0]).tolist()
     [0.5, 0.0]
     """
-    d = np.asarray(descriptors, dtype=float)
+    d = check_numbers("descriptors", descriptors, error=CurveError)
+    if d.ndim == 0 or d.shape[-1] == 0 or d.shape[-1] % 2:
+        raise CurveError(f"descriptors must have shape (..., 2m), amplitudes then phases, got shape {d.shape}")
     m = d.shape[-1] // 2
     A, alpha = d[..., :m], d[..., m:]
     return np.concatenate([A * np.cos(2 * alpha), A * np.sin(2 * alpha)], axis=-1)
