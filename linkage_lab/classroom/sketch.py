@@ -32,6 +32,7 @@ import math
 from ..core.linkage import PARAMETER_NAMES
 from ..synthesis.arguments import MODES
 from .backend import check_backend, close_widgets, new_figure
+from .sizing import PROJECTOR_CLASS, FollowWidth, projector_style, px, scaled, width_probe
 from .sketch_state import (
     LINKAGE_FILE,
     MIN_STROKE_POINTS,
@@ -43,10 +44,13 @@ from .sketch_state import (
     stroke_to_csv,
 )
 
-#: The pad's resolution (dots per inch), and with ``projector=True``: at 90 dpi the 5.6 x 5.4
-#: inch figure is 504 x 486 px, and the pad beside its controls fits a notebook 850 px wide,
-#: 560 px high (1280 x 720 with JupyterLab's file browser open).
+#: The pad's resolution (dots per inch), and with ``projector=True``: the text's size on screen.
+#: At 90 dpi the 5.6 x 5.4 inch figure is 504 x 486 px until the notebook's width is known;
+#: then the canvas takes the width its controls leave (:mod:`~linkage_lab.classroom.sizing`).
 DPI, PROJECTOR_DPI = 90, 115
+#: The controls' column beside the canvas: its least and greatest width, px at the default
+#: text size (scaled with the projector's); the canvas is never narrower than CANVAS_LEAST px.
+CONTROLS_LEAST, CONTROLS_MOST, CANVAS_LEAST = 300, 460, 300
 
 __all__ = ["sketch", "SketchPad", "SketchState", "Stroke", "Outcome", "PAD_LIMITS", "MIN_STROKE_POINTS",
            "POINTS_FILE", "LINKAGE_FILE", "stroke_to_csv"]
@@ -92,8 +96,12 @@ class SketchPad:
         The classroom explorer opened by "send to explorer", shown in place of the pad (in
         :attr:`explorer_view`, with the "back to the pad" button) until :meth:`back_to_pad`.
     projector : bool
-        A larger presentation: the figure at 115 dpi instead of 90 (and the explorer's
-        ``projector`` mode).
+        A larger presentation: the figure at 115 dpi instead of 90, the widgets' text at 18 px
+        instead of 13 (:func:`~linkage_lab.classroom.sizing.projector_style`), and the
+        explorer's ``projector`` mode.
+    probe : WidthProbe or None
+        With ipympl (and anywidget): measures the notebook's width, which the canvas follows
+        (:attr:`follow`, a :class:`~linkage_lab.classroom.sizing.FollowWidth`); else None.
     """
 
     def __init__(self, *, mode="closed", backend=None, synthesize=None, projector=False, figsize=(5.6, 5.4),
@@ -109,10 +117,17 @@ class SketchPad:
         self.view = SketchFigure(figure)
         self.explorer = None
         self._holding = False
+        self.probe = width_probe(widgets) if self.backend == "ipympl" else None
+        self.follow = None if self.probe is None else FollowWidth(
+            self.probe, figure, reserve=scaled(CONTROLS_LEAST + 12, projector=projector),
+            least=CANVAS_LEAST)
 
         def button(description, icon, tooltip):
             return widgets.Button(description=description, icon=icon, tooltip=tooltip,
                                   layout=widgets.Layout(width="auto", flex="0 0 auto"))
+
+        def size(pixels):
+            return px(pixels, projector=projector)
 
         self.buttons = {
             "clear": button("clear", "trash", "remove every stroke"),
@@ -125,16 +140,16 @@ class SketchPad:
         }
         self.mode = widgets.ToggleButtons(options=list(MODES), value=mode, description="mode",
                                           tooltips=list(MODES.values()),
-                                          style={"button_width": "76px", "description_width": "42px"})
+                                          style={"button_width": size(76), "description_width": size(42)})
         self.reveal = widgets.Checkbox(value=True, description="show the linkage", indent=False,
                                        layout=widgets.Layout(width="auto"))
         self.whole = widgets.Checkbox(value=False, description="zoom out to all of the linkage", indent=False,
                                       layout=widgets.Layout(width="auto"))
-        self.points_file = widgets.Text(value=POINTS_FILE, layout=widgets.Layout(width="170px"))
-        self.linkage_file = widgets.Text(value=LINKAGE_FILE, layout=widgets.Layout(width="170px"))
+        self.points_file = widgets.Text(value=POINTS_FILE, layout=widgets.Layout(width=size(170)))
+        self.linkage_file = widgets.Text(value=LINKAGE_FILE, layout=widgets.Layout(width=size(170)))
         self.crank = widgets.IntSlider(value=0, min=0, max=359, step=1, description="crank θ2 (°)",
-                                       style={"description_width": "82px"},
-                                       layout=widgets.Layout(width="250px", flex="0 0 auto"))
+                                       style={"description_width": size(82)},
+                                       layout=widgets.Layout(width=size(250), flex="0 0 auto"))
         self.play = widgets.Play(value=0, min=0, max=359, step=int(play_step), interval=int(play_interval),
                                  repeat=True, description="turn the crank", show_repeat=False)
         self.play_link = widgets.jslink((self.play, "value"), (self.crank, "value"))
@@ -143,6 +158,8 @@ class SketchPad:
         self.image = widgets.Image(format="png", layout=widgets.Layout(width=f"{figure.bbox.width:.0f}px",
                                                                        max_width="100%", height="auto"))
         self.explorer_box = widgets.VBox([])
+        # of no height, above the pad: the probe of the notebook's width, the projector's style
+        self._head = tuple(w for w in (self.probe, projector_style(widgets) if projector else None) if w is not None)
         self.ui, self.pad_box, self.explorer_view = _layout(widgets, self,
                                                             figure.canvas if self.backend == "ipympl" else self.image)
 
@@ -226,7 +243,7 @@ class SketchPad:
             self.explorer_box.children = (self.explorer.ui,)
         else:
             self.explorer.set(widen=True, **values)
-        self.ui.children = (self.explorer_view,)
+        self.ui.children = self._head + (self.explorer_view,)
         self.state.say("in the explorer, shown in place of the pad (“back to the pad” returns): this linkage in "
                        "normal form (crank length 1), for its sliders to tweak")
         self.refresh()
@@ -234,7 +251,7 @@ class SketchPad:
 
     def back_to_pad(self):
         """Show the pad again in place of the explorer (as the "back to the pad" button does)."""
-        self.ui.children = (self.pad_box,)
+        self.ui.children = self._head + (self.pad_box,)
 
     # ------------------------------------------------------------------ events
     def _on_press(self, event):
@@ -327,7 +344,7 @@ class SketchPad:
             self.explorer.close()
         for connection in self._connections:
             self.view.figure.canvas.mpl_disconnect(connection)
-        close_widgets(self.ui, self.pad_box, self.explorer_view, self.image, self.play_link)
+        close_widgets(self.ui, self.pad_box, self.explorer_view, self.image, self.play_link, *self._head)
 
     def _repr_mimebundle_(self, **kwargs):
         return self.ui._repr_mimebundle_(**kwargs)
@@ -340,9 +357,11 @@ def _layout(widgets, pad, picture):
     """The pad's root widget, the pad's view (the canvas beside its controls) and the explorer's view.
 
     The controls are a column beside the canvas, so that the pad and its buttons fit a
-    projector's 720 px; on a narrow notebook the column wraps under the canvas.
+    projector's 720 px; on a narrow notebook the column wraps under the canvas. Above them,
+    ``pad._head`` (the probe, the projector's style); the root box has the projector's class
+    in projector mode.
     """
-    b = pad.buttons
+    b, size = pad.buttons, (lambda pixels: px(pixels, projector=pad.projector))
     row = widgets.Layout(flex_flow="row wrap", align_items="center")
     controls = widgets.VBox([
         pad.mode,
@@ -352,10 +371,14 @@ def _layout(widgets, pad, picture):
         b["explorer"], pad.status, pad.linkage_line,
         widgets.HBox([b["save_points"], pad.points_file], layout=row),
         widgets.HBox([b["save_linkage"], pad.linkage_file], layout=row),
-    ], layout=widgets.Layout(flex="1 1 300px", min_width="300px", max_width="460px", padding="0 0 0 8px"))
+    ], layout=widgets.Layout(flex=f"1 1 {size(CONTROLS_LEAST)}", min_width=size(CONTROLS_LEAST),
+                             max_width=size(CONTROLS_MOST), padding="0 0 0 8px"))
     pad_box = widgets.HBox([picture, controls], layout=widgets.Layout(flex_flow="row wrap", width="100%"))
     explorer_view = widgets.VBox([b["back"], pad.explorer_box], layout=widgets.Layout(width="100%"))
-    return widgets.VBox([pad_box], layout=widgets.Layout(width="100%")), pad_box, explorer_view
+    root = widgets.VBox(pad._head + (pad_box,), layout=widgets.Layout(width="100%"))
+    if pad.projector:
+        root.add_class(PROJECTOR_CLASS)
+    return root, pad_box, explorer_view
 
 
 def sketch(mode="closed", *, backend=None, synthesize=None, projector=False, **options):
@@ -374,7 +397,8 @@ def sketch(mode="closed", *, backend=None, synthesize=None, projector=False, **o
         :func:`linkage_lab.synthesize` by default (see :class:`SketchState`).
     projector : bool, default False
         A larger presentation: the pad at 115 dpi instead of 90 (its text at 19 px instead of
-        15), and the explorer it opens in projector mode.
+        15), the widgets' text at 18 px instead of 13, and the explorer it opens in projector
+        mode.
     **options
         Passed on to every synthesis (``seed``, ``method``, ...).
 

@@ -30,8 +30,10 @@ __all__ = ["SketchFigure"]
 CURVE_POINTS = 360
 #: The data of an artist that shows nothing.
 _NOWHERE = [complex(np.nan, np.nan)]
-#: Characters per line of the message drawn in the pad.
-MESSAGE_WIDTH = 50
+#: The axes' margins in the figure, inches (left, bottom, right, top): room for the ticks, the
+#: axis labels and three lines of the message, whatever the figure's size (it follows the
+#: notebook's width) and dpi (text in points keeps its room in inches).
+MARGINS = (0.73, 0.59, 0.11, 0.62)
 #: Font size of the pad's text, points (15 px at the pad's 90 dpi).
 FONT_SIZE = 12
 
@@ -59,6 +61,9 @@ class SketchFigure:
     Attributes
     ----------
     figure, ax
+    fontsize : float
+    message_width : int
+        Characters per line of the message drawn above the axes (for the axes' width).
     artists : dict
         ``"old_strokes"``, ``"stroke"``, ``"drawing"``, ``"traced"``, ``"message"`` and
         ``"linkage"`` (the LiveLinkage's artists dict).
@@ -68,7 +73,8 @@ class SketchFigure:
 
     def __init__(self, figure, fontsize=FONT_SIZE):
         self.figure = figure
-        self.ax = ax = figure.add_axes((0.13, 0.11, 0.85, 0.78))
+        self.fontsize = fontsize
+        self.ax = ax = figure.add_axes((0, 0, 1, 1))
         ax.set_xlim(*PAD_LIMITS)
         ax.set_ylim(*PAD_LIMITS)
         ax.set_aspect("equal", adjustable="box")
@@ -95,6 +101,26 @@ class SketchFigure:
         self._linkage = None
         self._linkage_artists = [a for key, a in self.live.artists.items() if key != "labels"]
         self._linkage_artists += list(self.live.artists["labels"].values())
+        self._message = ""
+        self.place()
+        figure.canvas.mpl_connect("resize_event", lambda event: self.place())
+
+    def place(self):
+        """Put the axes, a square, in the figure within :data:`MARGINS`, and wrap the message to its width.
+
+        Called again when the canvas changes size.
+        """
+        width, height = self.figure.get_size_inches()
+        left, bottom, right, top = MARGINS
+        side = max(min(width - left - right, height - bottom - top), 0.5)
+        x0 = left + (width - left - right - side) / 2
+        self.ax.set_position((x0 / width, bottom / height, side / width, side / height))
+        # characters of the message's size (a point smaller) per line: about 0.55 of its size wide
+        self.message_width = max(int(72 * side / (0.55 * (self.fontsize - 1))), 20)
+        self._wrap_message()
+
+    def _wrap_message(self):
+        self.artists["message"].set_text("\n".join(textwrap.wrap(self._message, self.message_width)))
 
     def show(self, state, *, crank_angle=0.0, reveal=True, whole=False):
         """Draw ``state``: the strokes, the message, and the linkage at ``crank_angle`` (radians).
@@ -115,7 +141,8 @@ class SketchFigure:
         current = state.current
         a["stroke"].set_data(*to_xy(_NOWHERE if current is None else current.points))
         self.show_drawing(state.drawing or [])
-        a["message"].set_text("\n".join(textwrap.wrap(state.message, MESSAGE_WIDTH)))
+        self._message = state.message
+        self._wrap_message()
         a["message"].set_color("C3" if state.problem else "0.15")
         result = state.result
         self._linkage = None if result is None or not reveal else result.placed
