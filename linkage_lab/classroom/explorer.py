@@ -58,6 +58,7 @@ from .explorer_state import (
     preset_values,
     start_values,
 )
+from .sizing import FollowWidth, projector_style, px, width_probe
 
 __all__ = ["explore", "Explorer", "Preset", "LINKAGE_PRESETS", "PARAMETERS", "CONTROL_NAMES", "CONTROL_RANGES",
            "control_value"]
@@ -136,6 +137,10 @@ class Explorer:
     network_proposal : NetworkProposal or None
         The network's answer after :meth:`ask_network`, until the curve changes; ``proposal``
         is its four-bar (or None).
+    probe : WidthProbe or None
+        With ipympl (and anywidget): measures the notebook's width, which the canvas follows,
+        its picture scaled (:attr:`follow`, a :class:`~linkage_lab.classroom.sizing.FollowWidth`);
+        else None.
     """
 
     fourbar = _of_state("fourbar")
@@ -161,7 +166,7 @@ class Explorer:
         self.network_proposal = None
 
         limits = widened_limits(values if widen else {})
-        self.controls = make_controls(widgets, values, limits)
+        self.controls = make_controls(widgets, values, limits, projector=projector)
         self.fine = FineMode(widgets, self.controls, limits)
         low, high, _ = CONTROL_RANGES["crank_angle"]
         self.play = widgets.Play(value=int(values["crank_angle"]), min=low, max=high, step=int(play_step),
@@ -170,7 +175,7 @@ class Explorer:
         self.play_link = widgets.jslink((self.play, "value"), (self.controls["crank_angle"], "value"))
         self.preset_menu = widgets.Dropdown(
             options=[("(your own)", CUSTOM)] + [(p.label, key) for key, p in LINKAGE_PRESETS.items()],
-            value=CUSTOM, description="preset", layout=widgets.Layout(width="290px"))
+            value=CUSTOM, description="preset", layout=widgets.Layout(width=px(290, projector=projector)))
         self.buttons = make_buttons(widgets)
         self.status = widgets.HTML(value="", layout=widgets.Layout(flex="1 1 240px"))
         if figsize is None:
@@ -180,7 +185,14 @@ class Explorer:
         # the picture follows the notebook's width (its PNG is sharp up to about 1.3 times its size)
         self.image = widgets.Image(format="png", layout=widgets.Layout(width="100%", height="auto",
                                                                        max_width=f"{1.6 * figsize[0] * dpi:.0f}px"))
-        self.ui = make_layout(widgets, self, self.figure.canvas if self.backend == "ipympl" else self.image)
+        # with ipympl, the canvas follows the notebook's width, its picture scaled (see .sizing)
+        self.probe = width_probe(widgets) if self.backend == "ipympl" else None
+        self.follow = None if self.probe is None else FollowWidth(self.probe, self.figure, scale=True,
+                                                                  least=0.6 * figsize[0] * dpi,
+                                                                  most=1.6 * figsize[0] * dpi, in_view=False)
+        self._head = tuple(w for w in (self.probe, projector_style(widgets) if projector else None) if w is not None)
+        self.ui = make_layout(widgets, self, self.figure.canvas if self.backend == "ipympl" else self.image,
+                              head=self._head, projector=projector)
 
         for control in self.controls.values():
             control.observe(self._on_control, names="value")
@@ -390,7 +402,7 @@ class Explorer:
 
     def close(self):
         """Close every widget of the explorer (the figure's canvas widget too, with ipympl)."""
-        close_widgets(self.ui, self.image, self.play_link, self.fine.toggle)
+        close_widgets(self.ui, self.image, self.play_link, self.fine.toggle, *self._head)
 
     def _repr_mimebundle_(self, **kwargs):
         return self.ui._repr_mimebundle_(**kwargs)
@@ -422,7 +434,9 @@ def explore(start="example 1", *, network=None, seed=0, n_points=360, backend=No
         How redraws reach the screen (see :mod:`linkage_lab.classroom.backend`); detected by
         default.
     projector : bool, default False
-        A larger presentation: the figure's text at 15 points instead of 12, in a taller figure.
+        A larger presentation: the figure's text at 15 points instead of 12, in a taller figure,
+        and the widgets' text at 18 px instead of 13
+        (:func:`~linkage_lab.classroom.sizing.projector_style`).
     widen : bool, default False
         Raise a length slider's top where a start value lies beyond the sliders' 15 crank
         lengths, instead of clipping the value.

@@ -27,6 +27,7 @@ from __future__ import annotations
 import math
 
 from .explorer_state import CONTROL_RANGES, LENGTH_LIMITS, THETA_C_LIMITS
+from .sizing import PROJECTOR_CLASS, px
 
 __all__ = ["STEP", "FINE_HALF_WIDTH", "FINE_CONTROLS", "fine_window", "make_controls", "make_buttons",
            "make_layout", "widened_limits", "FineMode"]
@@ -40,8 +41,9 @@ STEP = 0.0001
 FINE_HALF_WIDTH = 0.5
 #: The sliders the fine mode narrows.
 FINE_CONTROLS = ("r1", "r3", "r4", "r5", "theta_c")
-#: Widths of a slider (its description, its track and its readout) and of its description.
-SLIDER_WIDTH, DESCRIPTION_WIDTH = "340px", "96px"
+#: Widths of a slider (its description, its track and its readout) and of its description, px
+#: at the default text size (scaled with the projector's text, :func:`~linkage_lab.classroom.sizing.px`).
+SLIDER_WIDTH, DESCRIPTION_WIDTH = 340, 96
 
 
 def fine_window(value, limits, half=FINE_HALF_WIDTH):
@@ -84,7 +86,7 @@ def widened_limits(values):
     return limits
 
 
-def make_controls(widgets, values, limits):
+def make_controls(widgets, values, limits, projector=False):
     """The sliders and the branch toggle, keyed by the control names, set to ``values`` within ``limits``.
 
     Parameters
@@ -95,15 +97,17 @@ def make_controls(widgets, values, limits):
         Control values by name.
     limits : dict of str to (float, float)
         The range of each of :data:`FINE_CONTROLS` (:func:`widened_limits`).
+    projector : bool, default False
+        Widths for the projector's larger text.
 
     Returns
     -------
     dict of str to ipywidgets widget
     """
-    style = {"description_width": DESCRIPTION_WIDTH}
+    style = {"description_width": px(DESCRIPTION_WIDTH, projector=projector)}
 
     def layout():       # a slider keeps its width: the row wraps rather than squeezing its readout
-        return widgets.Layout(width=SLIDER_WIDTH, flex="0 0 auto")
+        return widgets.Layout(width=px(SLIDER_WIDTH, projector=projector), flex="0 0 auto")
 
     def slider(name, label):
         low, high = limits[name]
@@ -120,7 +124,8 @@ def make_controls(widgets, values, limits):
         "crank_angle": widgets.IntSlider(value=int(values["crank_angle"]), min=low, max=high, step=1,
                                          description="crank θ2 (°)", style=style, layout=layout()),
         "branch": widgets.ToggleButtons(options=[("−1 (Eq. 5)", -1), ("+1", 1)], value=int(values["branch"]),
-                                        description="branch", style={**style, "button_width": "104px"},
+                                        description="branch",
+                                        style={**style, "button_width": px(104, projector=projector)},
                                         layout=widgets.Layout(flex="0 0 auto")),
     }
 
@@ -149,7 +154,7 @@ def make_buttons(widgets):
     }
 
 
-def make_layout(widgets, explorer, figure_widget):
+def make_layout(widgets, explorer, figure_widget, head=(), projector=False):
     """The explorer's root widget: the controls in rows that wrap, a row of buttons, the figure, full width.
 
     Parameters
@@ -160,6 +165,10 @@ def make_layout(widgets, explorer, figure_widget):
         Its controls, play, fine toggle, preset menu, buttons and status.
     figure_widget : ipywidgets widget
         The picture (an Image, or ipympl's canvas).
+    head : sequence of ipywidgets widgets, default ()
+        Widgets of no height put first (the width probe, the projector's style).
+    projector : bool, default False
+        Give the root box the projector's class (:data:`~linkage_lab.classroom.sizing.PROJECTOR_CLASS`).
 
     Returns
     -------
@@ -173,8 +182,11 @@ def make_layout(widgets, explorer, figure_widget):
     crank = widgets.VBox([widgets.HBox([explorer.play, explorer.fine.toggle]), c["crank_angle"], explorer.preset_menu],
                          layout=column)
     actions = widgets.HBox(list(explorer.buttons.values()) + [explorer.status], layout=wrap)
-    return widgets.VBox([widgets.HBox([sliders, more, crank], layout=wrap), actions, figure_widget],
+    root = widgets.VBox([*head, widgets.HBox([sliders, more, crank], layout=wrap), actions, figure_widget],
                         layout=widgets.Layout(width="100%"))
+    if projector:
+        root.add_class(PROJECTOR_CLASS)
+    return root
 
 
 class FineMode:
