@@ -622,3 +622,16 @@ def test_projector_mode_and_a_widened_slider():
     ex.set(widen=True, r3=20.0)
     assert ex.values["r3"] == 20.0 and ex.controls["r3"].max == 20 and "clipped" not in ex.status.value
     ex.close()
+
+
+def test_projector_mode_enlarges_the_widgets_and_their_widths():
+    from linkage_lab.classroom.sizing import PROJECTOR_CLASS
+
+    big, plain = explore(backend="none", projector=True), explore(backend="none")
+    assert PROJECTOR_CLASS in big.ui._dom_classes and PROJECTOR_CLASS not in plain.ui._dom_classes
+    assert "<style>" in big.ui.children[0].value and big.probe is None is plain.probe
+    assert (plain.controls["r1"].layout.width, big.controls["r1"].layout.width) == ("340px", "471px")
+    assert (plain.controls["r1"].style.description_width, big.controls["r1"].style.description_width) == (
+        "96px", "133px")
+    big.close()
+    plain.close()

@@ -462,3 +462,80 @@ def test_a_synthesis_that_fails_becomes_a_message_and_keeps_the_strokes_before()
     pad.state.undo()
     assert pad.state.result is first.result
     pad.close()
+
+
+def test_a_canvas_beside_its_controls_takes_the_width_they_leave_and_stays_in_view():
+    from linkage_lab.classroom.sizing import fitted_size
+
+    assert fitted_size(900, 2000, aspect=1.0, reserve=400, least=300) == (500, 500)
+    assert fitted_size(600, 2000, aspect=1.0, reserve=400, least=300) == (600, 600)   # the controls wrap under it
+    assert fitted_size(900, 400, aspect=1.0, reserve=400, least=300, margin=40) == (360, 360)   # a low window
+    assert fitted_size(900, 200, aspect=1.0, reserve=400, least=300, margin=40) == (300, 300)   # never below least
+    assert fitted_size(3000, None, aspect=0.5, least=600, most=1600) == (1600, 800)
+    assert fitted_size(250, None, aspect=0.5, least=600) == (250, 125)                # nor wider than the output
+
+
+#: Run in a fresh interpreter (ipympl's first import makes it pyplot's backend): the ipympl pad
+#: and explorer, their probes given a width as the browser would, and a press sent as ipympl's
+#: front end sends it (pixels from the canvas's top left corner).
+_FOLLOW_THE_WIDTH = """
+import json
+import numpy as np
+from linkage_lab.classroom.explorer import explore
+from linkage_lab.classroom.sizing import PROJECTOR_CLASS, fitted_size
+from linkage_lab.classroom.sketch import CANVAS_LEAST, CONTROLS_LEAST, sketch
+
+out = {}
+pad = sketch(backend="ipympl", synthesize=lambda *a, **k: None)
+before = [round(v) for v in pad.view.figure.bbox.size]
+pad.probe.width, pad.probe.height = 1100, 560
+figure = pad.view.figure
+out["pad"] = [list(before), [round(v) for v in figure.bbox.size], list(pad.follow.size),
+              list(fitted_size(1100, 560, aspect=5.4 / 5.6, reserve=CONTROLS_LEAST + 12, least=CANVAS_LEAST))]
+x, y = pad.view.ax.transData.transform((3.0, 4.0))
+for kind, buttons in (("button_press", 1), ("motion_notify", 1)):
+    figure.canvas.handle_event({"type": kind, "x": x, "y": figure.bbox.height - y, "button": 0, "buttons": buttons,
+                                "modifiers": []})
+out["landed"] = [pad.state.drawing[0].real, pad.state.drawing[0].imag]
+out["pad_children"] = [type(w).__name__ for w in pad.ui.children]
+big = sketch(backend="ipympl", projector=True, synthesize=lambda *a, **k: None)
+out["big"] = [PROJECTOR_CLASS in big.ui._dom_classes, [type(w).__name__ for w in big.ui.children],
+              big.mode.style.button_width, big.crank.layout.width]
+ex = explore(backend="ipympl")
+ex.probe.width, ex.probe.height = 780, 300
+out["explorer"] = [[round(v) for v in ex.figure.bbox.size], round(ex.figure.dpi, 3), list(ex.figure.get_size_inches())]
+print(json.dumps(out))
+"""
+
+
+def test_the_ipympl_canvases_follow_the_notebooks_width_and_the_mouse_still_lands_right():
+    done = subprocess.run([sys.executable, "-c", _FOLLOW_THE_WIDTH], capture_output=True, text=True, env=os.environ)
+    assert done.returncode == 0, done.stderr
+    out = json.loads(done.stdout.splitlines()[-1])
+    before, after, size, fitted = out["pad"]
+    assert before == [504, 486] and after == size == fitted and after[0] > before[0]   # the controls' 312 px left
+    np.testing.assert_allclose(out["landed"], [3.0, 4.0], atol=1e-9)     # a press lands where it was sent
+    assert out["pad_children"] == ["WidthProbe", "HBox"]
+    assert out["big"] == [True, ["WidthProbe", "HTML", "HBox"], "105px", "346px"]
+    # the explorer's picture is scaled, its shape and size in inches kept (its layout is made for them)
+    (width, height), dpi, inches = out["explorer"]
+    assert (width, height, dpi) == (780, 358, 78.0)
+    np.testing.assert_allclose(inches, [10.0, 4.6], atol=0.02)      # to a pixel of rounding
+
+
+def test_projector_mode_enlarges_the_widgets_text_with_one_style():
+    import ipywidgets as widgets
+
+    from linkage_lab.classroom.sizing import PROJECTOR_CLASS, PROJECTOR_TEXT_PX, projector_style
+
+    pad = sketch(backend="none", projector=True, synthesize=Counting())
+    style = pad.ui.children[0]
+    assert PROJECTOR_CLASS in pad.ui._dom_classes and isinstance(style, widgets.HTML)
+    assert style.value == projector_style(widgets).value
+    assert f".{PROJECTOR_CLASS} {{ --jp-widgets-font-size: {PROJECTOR_TEXT_PX}px;" in style.value
+    assert pad.points_file.layout.width == "235px" and pad.mode.style.description_width == "58px"
+    plain = sketch(backend="none", synthesize=Counting())
+    assert plain.ui._dom_classes == () and not any(isinstance(w, widgets.HTML) for w in plain.ui.children)
+    assert plain.points_file.layout.width == "170px"
+    pad.close()
+    plain.close()
