@@ -32,7 +32,7 @@ import math
 from ..core.linkage import PARAMETER_NAMES
 from ..synthesis.arguments import MODES
 from .backend import check_backend, close_widgets, new_figure
-from .sizing import PROJECTOR_CLASS, FollowWidth, projector_style, px, scaled, width_probe
+from .sizing import PROJECTOR_CLASS, FollowWidth, projector_style, px, width_probe
 from .sketch_state import (
     LINKAGE_FILE,
     MIN_STROKE_POINTS,
@@ -48,9 +48,12 @@ from .sketch_state import (
 #: At 90 dpi the 5.6 x 5.4 inch figure is 504 x 486 px until the notebook's width is known;
 #: then the canvas takes the width its controls leave (:mod:`~linkage_lab.classroom.sizing`).
 DPI, PROJECTOR_DPI = 90, 115
-#: The controls' column beside the canvas: its least and greatest width, px at the default
-#: text size (scaled with the projector's); the canvas is never narrower than CANVAS_LEAST px.
-CONTROLS_LEAST, CONTROLS_MOST, CANVAS_LEAST = 300, 460, 300
+#: The controls' column beside the canvas: its least width (in projector mode too: its widest
+#: control, the crank's slider, then takes 346 px) and its greatest (scaled with the
+#: projector's text), px; the canvas is never narrower than CANVAS_LEAST px.
+CONTROLS_LEAST, PROJECTOR_CONTROLS_LEAST, CONTROLS_MOST, CANVAS_LEAST = 300, 360, 460, 300
+#: The style of the status and linkage lines: wrapped lines close together, a gap above.
+_LINES = "line-height: 1.3; margin: 4px 0"
 
 __all__ = ["sketch", "SketchPad", "SketchState", "Stroke", "Outcome", "PAD_LIMITS", "MIN_STROKE_POINTS",
            "POINTS_FILE", "LINKAGE_FILE", "stroke_to_csv"]
@@ -113,14 +116,14 @@ class SketchPad:
         self.backend = check_backend(backend, mouse=True)
         self.state = SketchState(mode=mode, synthesize=synthesize, **options)
         self.projector = bool(projector)
+        self._controls_least = PROJECTOR_CONTROLS_LEAST if projector else CONTROLS_LEAST
         figure = new_figure(self.backend, figsize, dpi or (PROJECTOR_DPI if projector else DPI), bare=True)
         self.view = SketchFigure(figure)
         self.explorer = None
         self._holding = False
         self.probe = width_probe(widgets) if self.backend == "ipympl" else None
         self.follow = None if self.probe is None else FollowWidth(
-            self.probe, figure, reserve=scaled(CONTROLS_LEAST + 12, projector=projector),
-            least=CANVAS_LEAST)
+            self.probe, figure, reserve=self._controls_least + 12, least=CANVAS_LEAST)
 
         def button(description, icon, tooltip):
             return widgets.Button(description=description, icon=icon, tooltip=tooltip,
@@ -319,8 +322,10 @@ class SketchPad:
         message = state.message
         if self.view.beyond and not self.whole.value:
             message += " (the linkage reaches beyond the pad: tick “zoom out to all of the linkage”)"
-        self.status.value = f'<span style="color:{colour}">{html.escape(message)}</span>'
-        self.linkage_line.value = html.escape(self.linkage_text)
+        # lines of text at 1.3 times their size (the widgets' line is 28 px): the column stays in view
+        self.status.value = f'<div style="color:{colour}; {_LINES}">{html.escape(message)}</div>'
+        text = self.linkage_text
+        self.linkage_line.value = f'<div style="{_LINES}">{html.escape(text)}</div>' if text else ""
         self._redraw()
 
     def _redraw(self):
@@ -371,7 +376,7 @@ def _layout(widgets, pad, picture):
         b["explorer"], pad.status, pad.linkage_line,
         widgets.HBox([b["save_points"], pad.points_file], layout=row),
         widgets.HBox([b["save_linkage"], pad.linkage_file], layout=row),
-    ], layout=widgets.Layout(flex=f"1 1 {size(CONTROLS_LEAST)}", min_width=size(CONTROLS_LEAST),
+    ], layout=widgets.Layout(flex=f"1 1 {pad._controls_least}px", min_width=f"{pad._controls_least}px",
                              max_width=size(CONTROLS_MOST), padding="0 0 0 8px"))
     pad_box = widgets.HBox([picture, controls], layout=widgets.Layout(flex_flow="row wrap", width="100%"))
     explorer_view = widgets.VBox([b["back"], pad.explorer_box], layout=widgets.Layout(width="100%"))

@@ -98,6 +98,29 @@ def save_screenshot(page, tmp_path, name, *, element=None):
     return path
 
 
+#: Every element of an output whose text is cut: [description, text, scrollWidth, clientWidth].
+CUT_TEXT = """(root) => {
+    const cut = [];
+    for (const el of root.querySelectorAll('.widget-readout, button, .widget-label, label, .widget-html-content')) {
+        if (el.offsetParent === null || !el.textContent.trim()) continue;
+        if (el.scrollWidth > el.clientWidth + 1) cut.push([el.className, el.textContent.trim(), el.scrollWidth,
+                                                          el.clientWidth]);
+    }
+    return cut;
+}"""
+#: Run code in the notebook's kernel; resolves to what it printed.
+IN_KERNEL = """(code) => new Promise((resolve, reject) => {
+    const kernel = window.jupyterapp.shell.currentWidget.sessionContext.session.kernel;
+    const future = kernel.requestExecute({code});
+    let out = '';
+    future.onIOPub = (msg) => {
+        if (msg.header.msg_type === 'stream') out += msg.content.text;
+        if (msg.header.msg_type === 'error') reject(msg.content.evalue);
+    };
+    future.done.then(() => resolve(out));
+})"""
+
+
 #: True once the notebook in front has a kernel that is connected and idle (the server exposes
 #: the JupyterLab application as ``window.jupyterapp``). Cells run before that may never run.
 KERNEL_READY = """() => {

@@ -10,7 +10,8 @@ each window size:
   on screen (the figure's 12-point text is 16.7 px in its PNG, scaled by the picture's width);
 * the "fine" toggle narrows the sliders so that a pixel of drag is at most 0.02 crank lengths;
 * an open arc drawn with the mouse in partial mode still covers at least a third of the pad's
-  width after its synthesis (the view stays on the stroke).
+  width after its synthesis (the view stays on the stroke), and the pad's controls, their
+  messages grown longer, are still all in view.
 
 Screenshots (in tmp_path, and in ``$LINKAGE_LAB_SCREENSHOTS`` when set): ``projector_<size>_explorer.png``,
 ``projector_<size>_pad.png`` and ``projector_<size>_pad_drawn.png``, ``<size>`` being 1400 or 720.
@@ -27,6 +28,8 @@ import pytest
 from jupyterlab_page import (
     CHROMIUM,
     CHROMIUM_ARGS,
+    CUT_TEXT,
+    IN_KERNEL,
     VIEWPORT,
     error_outputs,
     open_notebook,
@@ -45,29 +48,6 @@ FIGURE_TEXT_PX, LEAST_TEXT_PX = 12 / 72 * 100, 14.0
 #: 0.11-0.89 box), as fractions of the canvas from its top left corner: the arc is drawn inside.
 ARC_CENTRE, ARC_RADIUS, MOVES = (0.55, 0.6), 0.25, 30
 SIZES = {"1400": VIEWPORT, "720": {"width": 1280, "height": 720}}
-
-#: Every element of an output whose text is cut: [description, text, scrollWidth, clientWidth].
-CUT_TEXT = """(root) => {
-    const cut = [];
-    for (const el of root.querySelectorAll('.widget-readout, button, .widget-label, label, .widget-html-content')) {
-        if (el.offsetParent === null || !el.textContent.trim()) continue;
-        if (el.scrollWidth > el.clientWidth + 1) cut.push([el.className, el.textContent.trim(), el.scrollWidth,
-                                                          el.clientWidth]);
-    }
-    return cut;
-}"""
-#: Run code in the notebook's kernel; resolves to what it printed.
-IN_KERNEL = """(code) => new Promise((resolve, reject) => {
-    const kernel = window.jupyterapp.shell.currentWidget.sessionContext.session.kernel;
-    const future = kernel.requestExecute({code});
-    let out = '';
-    future.onIOPub = (msg) => {
-        if (msg.header.msg_type === 'stream') out += msg.content.text;
-        if (msg.header.msg_type === 'error') reject(msg.content.evalue);
-    };
-    future.done.then(() => resolve(out));
-})"""
-
 
 def _notebook():
     cells = [nbformat.v4.new_code_cell("import linkage_lab as ll\n\nex = ll.explore()\nex"),
@@ -146,6 +126,9 @@ def test_everything_reads_in_full_and_the_stroke_keeps_its_size(request, tmp_pat
             pad.get_by_text(re.compile(r"open path of \d+ points: RMS error")).wait_for(timeout=SYNTHESIS_S * 1000)
             page.wait_for_timeout(1500)
             save_screenshot(page, tmp_path, f"projector_{size}_pad_drawn.png")
+            column = pad.locator(".widget-vbox", has=page.get_by_role("button", name="undo")).last.bounding_box()
+            assert column["y"] >= 0 and column["y"] + column["height"] <= SIZES[size]["height"], \
+                f"the pad's controls are not all in view after the synthesis: {column}"
             share = float(page.evaluate(IN_KERNEL, (
                 "import numpy as np\nax = pad.view.ax\nz = pad.state.current.points\n"
                 "x = ax.transData.transform(np.column_stack([z.real, z.imag]))[:, 0]\n"
