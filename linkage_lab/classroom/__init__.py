@@ -1,8 +1,10 @@
 """The classroom: the explorer and the drawing pad, each in three layers (state, figure,
-widgets), and the one module that says how their figures reach the screen (:mod:`.backend`).
+widgets), the one module that says how their figures reach the screen (:mod:`.backend`), and
+the one that fits them to the notebook (:mod:`.sizing`: canvases that follow its width, the
+projector's larger widgets).
 
 Modules: ``explorer_state``, ``explorer_figure``, ``explorer`` (:func:`explore`);
-``sketch_state``, ``sketch_figure``, ``sketch`` (:func:`sketch`); ``backend``. The names below
+``sketch_state``, ``sketch_figure``, ``sketch`` (:func:`sketch`); ``backend``; ``sizing``. The names below
 are imported on first use, so that importing the package stays quick (the figures need
 matplotlib, the widgets ipywidgets).
 """

@@ -165,3 +165,13 @@ def error_outputs(page):
     if page.get_by_text("Error displaying widget").count():
         errors.append("Error displaying widget")
     return errors
+
+
+def drag(page, points, pause_ms=25):
+    """Press the mouse at the first of ``points`` (page pixels), move through the others, release at the last."""
+    page.mouse.move(*points[0])
+    page.mouse.down()
+    for x, y in points[1:]:
+        page.mouse.move(x, y)
+        page.wait_for_timeout(pause_ms)
+    page.mouse.up()

@@ -31,6 +31,7 @@ from jupyterlab_page import (
     CHROMIUM_ARGS,
     CUT_TEXT,
     IN_KERNEL,
+    drag,
     error_outputs,
     open_notebook,
     require_browser,
@@ -67,6 +68,17 @@ def _notebook():
              nbformat.v4.new_code_cell(f"print({READY!r}, pad.backend, wide.backend)")]
     return nbformat.v4.new_notebook(cells=cells, metadata={"kernelspec": {
         "name": "python3", "display_name": "Python 3", "language": "python"}})
+
+
+def _run_notebook(browser, jupyterlab, name):
+    """Write the notebook as ``name``, open it at 1280 x 720 with the file browser open, run it; the page."""
+    nbformat.write(_notebook(), jupyterlab["root"] / name)
+    page = browser.new_page(viewport=SMALL)
+    open_notebook(page, jupyterlab, name)
+    page.evaluate("() => window.jupyterapp.commands.execute('filebrowser:activate')")
+    run_all_cells(page)
+    page.get_by_text(f"{READY} ipympl ipympl").wait_for(timeout=NOTEBOOK_RUN_S * 1000)
+    return page
 
 
 def _in_kernel(page, code):
@@ -106,15 +118,10 @@ def test_the_canvases_follow_the_notebooks_width_and_the_mouse_lands_where_it_po
 
     request.getfixturevalue("warm_synthesis")
     jupyterlab = request.getfixturevalue("jupyterlab")
-    nbformat.write(_notebook(), jupyterlab["root"] / NOTEBOOKS[0])
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
         try:
-            page = browser.new_page(viewport=SMALL)
-            open_notebook(page, jupyterlab, NOTEBOOKS[0])
-            page.evaluate("() => window.jupyterapp.commands.execute('filebrowser:activate')")
-            run_all_cells(page)
-            page.get_by_text(f"{READY} ipympl ipympl").wait_for(timeout=NOTEBOOK_RUN_S * 1000)
+            page = _run_notebook(browser, jupyterlab, NOTEBOOKS[0])
             pad, _, wide = _outputs(page)
             canvas = pad.locator(".jupyter-matplotlib-canvas-div").first
             controls = pad.locator(".widget-vbox", has=page.get_by_role("button", name="undo")).last
@@ -138,12 +145,7 @@ def test_the_canvases_follow_the_notebooks_width_and_the_mouse_lands_where_it_po
 
             box = canvas.bounding_box()
             mouse = _arc(box)
-            page.mouse.move(*mouse[0])
-            page.mouse.down()
-            for x, y in mouse[1:]:
-                page.mouse.move(x, y)
-                page.wait_for_timeout(25)
-            page.mouse.up()
+            drag(page, mouse)
             pad.get_by_text(re.compile(r"closed curve of \d+ points|cannot|open")).first.wait_for(
                 timeout=SYNTHESIS_S * 1000)
             landed = json.loads(_in_kernel(page, (
@@ -184,15 +186,10 @@ def test_projector_mode_enlarges_the_widgets_text_and_cuts_none(request, tmp_pat
     from playwright.sync_api import sync_playwright
 
     jupyterlab = request.getfixturevalue("jupyterlab")
-    nbformat.write(_notebook(), jupyterlab["root"] / NOTEBOOKS[1])
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
         try:
-            page = browser.new_page(viewport=SMALL)
-            open_notebook(page, jupyterlab, NOTEBOOKS[1])
-            page.evaluate("() => window.jupyterapp.commands.execute('filebrowser:activate')")
-            run_all_cells(page)
-            page.get_by_text(f"{READY} ipympl ipympl").wait_for(timeout=NOTEBOOK_RUN_S * 1000)
+            page = _run_notebook(browser, jupyterlab, NOTEBOOKS[1])
             pad, big, _ = _outputs(page)
             explorer = page.locator(".jp-OutputArea-output", has=page.locator("img.widget-image")).first
             _wait_for_size(page, "big", big.locator(".jupyter-matplotlib-canvas-div").first)

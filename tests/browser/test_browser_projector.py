@@ -31,6 +31,7 @@ from jupyterlab_page import (
     CUT_TEXT,
     IN_KERNEL,
     VIEWPORT,
+    drag,
     error_outputs,
     open_notebook,
     require_browser,
@@ -117,12 +118,7 @@ def test_everything_reads_in_full_and_the_stroke_keeps_its_size(request, tmp_pat
             assert box["y"] >= 0 and box["y"] + box["height"] <= SIZES[size]["height"], "the pad is not all in view"
 
             points = _arc(box)
-            page.mouse.move(*points[0])
-            page.mouse.down()
-            for x, y in points[1:]:
-                page.mouse.move(x, y)
-                page.wait_for_timeout(25)
-            page.mouse.up()
+            drag(page, points)
             pad.get_by_text(re.compile(r"open path of \d+ points: RMS error")).wait_for(timeout=SYNTHESIS_S * 1000)
             page.wait_for_timeout(1500)
             save_screenshot(page, tmp_path, f"projector_{size}_pad_drawn.png")

@@ -21,6 +21,7 @@ from jupyterlab_page import (
     CHROMIUM,
     CHROMIUM_ARGS,
     VIEWPORT,
+    drag,
     error_outputs,
     open_notebook,
     require_browser,
@@ -82,12 +83,7 @@ def test_a_curve_drawn_with_the_mouse_gets_its_linkage(request, tmp_path):
             save_screenshot(page, tmp_path, "sketch_before_draw.png")
 
             points = _stroke(canvas.bounding_box())
-            page.mouse.move(*points[0])
-            page.mouse.down()
-            for x, y in points[1:]:
-                page.mouse.move(x, y)
-                page.wait_for_timeout(25)
-            page.mouse.up()
+            drag(page, points)
 
             error_text = pad.get_by_text(re.compile(r"closed curve of \d+ points: RMS error \d+\.\d+% "))
             error_text.wait_for(timeout=SYNTHESIS_S * 1000)
