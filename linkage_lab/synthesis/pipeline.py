@@ -55,15 +55,16 @@ ERROR_SAMPLES = 7200
 EXACT_TOL = 1e-9
 
 
-def _source(target, method, atlases, network, n_starts, max_starts, n_fits, seed):
-    """The candidate source for the target's kind."""
+def _source(target, method, atlases, network, n_starts, max_starts, n_fits, seed, max_size=None, bounds=None):
+    """The candidate source for the target's kind (of an open path, with ``max_size`` and ``bounds``)."""
     atlas = atlases.get(ATLAS_KINDS[target.kind])
     if method == "paper":
         target.require_simple()
         return PaperSource(network, n_fits=n_fits)
     if target.kind == "simple":
         return DescriptorSource(atlas, network, n_starts=n_starts, max_starts=max_starts, n_fits=n_fits, seed=seed)
-    return CrossingSource(atlas) if target.kind == "crossing" else PartialSource(atlas)
+    return CrossingSource(atlas) if target.kind == "crossing" else PartialSource(atlas, max_size=max_size,
+                                                                                   bounds=bounds)
 
 
 def synthesize(points, *, method="atlas", seed=0, n_starts=12, max_starts=96, n_fits=3, tol=1e-3,
@@ -168,7 +169,10 @@ def synthesize(points, *, method="atlas", seed=0, n_starts=12, max_starts=96, n_
     -----
     Precision points go through :class:`.sources.PrecisionSource`: with ``timing``,
     ``crank_pivot``, ``ground_angle``, ``exact=True``, ``max_size``, ``bounds``, or no more
-    points than :func:`.precision.max_exact_points` (9 without timing).
+    points than :func:`.precision.max_exact_points` (9 without timing); but an open path of
+    more points with ``max_size`` or ``bounds`` only goes through the partial atlas
+    (:class:`.sources.PartialSource`), which prefers compact linkages anyway: of the fits as
+    good as the best, the most compact.
     """
     n_starts, max_starts, n_fits, tol, widen_above, fit_points, atlases = check_arguments(
         points, method=method, seed=seed, n_starts=n_starts, max_starts=max_starts, n_fits=n_fits, tol=tol,
@@ -269,6 +273,11 @@ def _target_and_source(points, mode, method, precision, general, tol):
     elif method != "atlas":
         raise LinkageLabError(f"timing, crank_pivot, ground_angle, exact, max_size and bounds need method=\"atlas\"; "
                               f"got method={method!r}")
+    elif mode == "partial" and not _precise(precision):
+        target = prepare_target(points, mode=mode)
+        if target.given.size > max_exact_points(timed=False):
+            return target, _source(target, method, *general, max_size=precision["max_size"],
+                                   bounds=precision["bounds"])
     target = prepare_target(points, mode=mode, precision=True)
     n = target.given.size
     timing = None if precision.get("timing") is None else check_timing(precision["timing"], n)
@@ -281,6 +290,13 @@ def _target_and_source(points, mode, method, precision, general, tol):
                              n_starts=precision.get("n_starts"), seed=general[-1], max_size=precision.get("max_size"),
                              bounds=precision.get("bounds"))
     return target, source
+
+
+def _precise(options):
+    """Whether precision-point options ask for more than ``max_size`` and ``bounds`` (which an
+    open path of many points meets through :class:`.sources.PartialSource`)."""
+    return any(options.get(name) is not None for name in ("timing", "crank_pivot", "ground_angle", "n_starts")) \
+        or bool(options.get("exact"))
 
 
 def _looks_open(points):

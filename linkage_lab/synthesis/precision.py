@@ -24,7 +24,7 @@ from ..errors import LinkageLabError
 from ._precision_fit import Problem, initial_unknowns, refine, screen_starts
 
 __all__ = ["PrecisionSolution", "max_exact_points", "solve_precision_points", "check_precision_points",
-           "check_timing", "as_pivot", "check_constraints", "linkage_size"]
+           "check_timing", "as_pivot", "check_constraints", "linkage_size", "constraint_violations"]
 
 #: How many of the nearly converged starts are refined on without the stall rule.
 POLISHED = 4
@@ -285,15 +285,28 @@ def _distinct(solutions, radius):
     return kept
 
 
-def _violations(solution, max_size, bounds):
-    """The constraints a solution breaks, as phrases for a warning."""
+def constraint_violations(size, lengths, max_size, bounds):
+    """The constraints a linkage breaks, as phrases for a warning.
+
+    Parameters
+    ----------
+    size : float
+        Its :func:`linkage_size`.
+    lengths : sequence of float
+        Its link lengths.
+    max_size : float or None
+    bounds : (float, float) or None
+
+    Returns
+    -------
+    list of str
+        Empty if it meets both.
+    """
     broken = []
-    if max_size is not None and solution.size > max_size:
-        broken.append(f"max_size={max_size:g} (its size is {solution.size:.3g})")
-    if bounds is not None:
-        lengths = solution.placed.link_lengths
-        if min(lengths) < bounds[0] or max(lengths) > bounds[1]:
-            broken.append(f"bounds={bounds} (its links run {min(lengths):.4g}..{max(lengths):.4g})")
+    if max_size is not None and size > max_size:
+        broken.append(f"max_size={max_size:g} (its size is {size:.3g})")
+    if bounds is not None and (min(lengths) < bounds[0] or max(lengths) > bounds[1]):
+        broken.append(f"bounds={bounds} (its links run {min(lengths):.4g}..{max(lengths):.4g})")
     return broken
 
 
@@ -408,9 +421,10 @@ def solve_precision_points(points, *, timing=None, crank_pivot=None, ground_angl
     if not found:
         raise LinkageLabError(f"no crank-rocker was found near the {n} points; try more n_starts or fewer constraints")
     solutions = _distinct(found, radius)
-    allowed = [s for s in solutions if not _violations(s, max_size, bounds)]
+    broken = [constraint_violations(s.size, s.placed.link_lengths, max_size, bounds) for s in solutions]
+    allowed = [s for s, b in zip(solutions, broken) if not b]
     if not allowed:
-        warnings.warn(f"no crank-rocker found satisfies {' and '.join(_violations(solutions[0], max_size, bounds))}; "
+        warnings.warn(f"no crank-rocker found satisfies {' and '.join(broken[0])}; "
                       "returning the best found", UserWarning, stacklevel=2)
         allowed = solutions[:1]
     if n <= limit and not allowed[0].exact:

@@ -12,7 +12,9 @@ rest, the same way for every kind of target:
   one free crank angle per point, started at each point's nearest, or in the points' order
   along the curve, and kept in order along an open path);
 * no further round once a fit is within ``widen_above`` (or ``tol``);
-* the source's ``polish`` best fits get more evaluations at the end.
+* the source's ``polish`` best fits get more evaluations at the end;
+* the source chooses the answer among the fits (``choose``: the best, or of an open path the
+  most compact of those as good as the best).
 
 All in the target's normal frame (centroid 0, RMS radius 1).
 """
@@ -70,6 +72,8 @@ class Round:
         Rank this many first, alone; the rest only if none is within ``tol``.
     options : dict
         Keyword arguments of the source's ``rank`` for this round.
+    widen_above : float or None
+        No further round once a fit is within this (None: the search's ``widen_above``).
     """
 
     starts: list
@@ -77,6 +81,7 @@ class Round:
     max_nfev: int | None = None
     quick: int | None = None
     options: dict = field(default_factory=dict)
+    widen_above: float | None = None
 
 
 @dataclass
@@ -136,7 +141,8 @@ def point_fit(candidates, target, *, max_nfev=None, start_angles="nearest", tol=
         (:func:`refine.refine_points_batch` finds it), or at the placed curve's arc length
         aligned with the points' order (:func:`placement.ordered_angles`). An open path starts
         at each candidate's own ``angles`` and keeps them in order (one fit after another,
-        until one is within ``tol``; a fit out of order counts as infinitely far).
+        until one is within ``tol``); a fit whose angles step back is made monotone (running
+        maximum) and measured again, and one still out of order counts as infinitely far.
     tol : float, default 0.0
         Of an open path: stop after a fit within this.
 
@@ -152,7 +158,10 @@ def point_fit(candidates, target, *, max_nfev=None, start_angles="nearest", tol=
         for candidate in candidates:
             placed, angles, error = refine_points_and_angles(candidate.placed, points, candidate.angles,
                                                              weights=weights, ordered=True, **nfev)
-            fitted.append(Candidate(error if in_order(angles) else np.inf, candidate.start, placed, angles))
+            if not in_order(angles):   # the fit's order penalty is soft: steps back of round-off size remain
+                angles = _monotone(angles)
+                error = _ordered_error(placed, angles, target) if in_order(angles) else np.inf
+            fitted.append(Candidate(error, candidate.start, placed, angles))
             if fitted[-1].error < tol:
                 break
         return fitted
@@ -166,14 +175,26 @@ def point_fit(candidates, target, *, max_nfev=None, start_angles="nearest", tol=
             for fit, candidate in zip(fits, candidates)]
 
 
+def _monotone(angles):
+    """The nearest angles (by running maximum) that move one way, the way of their total turn."""
+    sign = np.sign(angles[-1] - angles[0]) or 1.0
+    return sign * np.maximum.accumulate(sign * np.asarray(angles, dtype=float))
+
+
+def _ordered_error(placed, angles, target):
+    """(Weighted) RMS distance from the target's fitted points to the coupler point at their angles."""
+    gaps = np.abs(placed.coupler_curve(angles=angles) - target.fit_points)
+    return float(np.sqrt(np.average(gaps ** 2, weights=target.fit_weights)))
+
+
 def search(source, target, rounds, *, tol, widen_above, fit_points=True, timings=None, bar=None):
     """Search the source's rounds of starts for the linkage nearest the target (see the module docstring).
 
     Parameters
     ----------
     source : candidate source
-        Has ``rank(target, starts, **options)``, ``start_angles``, ``accept_placed`` and
-        ``polish`` (``(count, max_nfev)`` or None).
+        Has ``rank(target, starts, **options)``, ``choose(fitted, target, tol)``,
+        ``start_angles``, ``accept_placed`` and ``polish`` (``(count, max_nfev)`` or None).
     target : Target
     rounds : list of Round
         From ``source.rounds(target)``.
@@ -221,12 +242,13 @@ def search(source, target, rounds, *, tol, widen_above, fit_points=True, timings
                          start_angles=source.start_angles, tol=tol)
         fitted = sorted(fitted + fits, key=by_error)
         timings["fit"] += time.perf_counter() - tick
-        if fitted[0].error <= widen_above or fitted[0].error < tol:
+        if fitted[0].error <= (widen_above if round_.widen_above is None else round_.widen_above) \
+                or fitted[0].error < tol:
             break
     if not fit_points:
         return Found(best_placed, n_tried)
     if source.polish is None:
-        return Found(fitted[0], n_tried)
+        return Found(source.choose(fitted, target, tol), n_tried)
     tick = time.perf_counter()
     stage("polishing the best fits")
     count, max_nfev = source.polish

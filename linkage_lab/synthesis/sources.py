@@ -5,6 +5,8 @@ Each source has one interface (:class:`Source`), which :func:`.search.search` us
 * ``rounds(target)``: the rounds of starts (:class:`.search.Round`), the first the most promising;
 * ``rank(target, starts, **options)``: the starts placed on the target, as
   :class:`.search.Candidate`, best first;
+* ``choose(fitted, target, tol)``: the answer among the fits (the best, but of an open path
+  the most compact of those as good as the best, within ``max_size`` and ``bounds``);
 * ``n_rounds``, ``description`` (for the progress bar), ``start_angles`` (how the point fit
   starts each point's crank angle), ``accept_placed`` (whether a ranked start within ``tol``
   is the answer) and ``polish`` (``(count, max_nfev)`` of the final fits, or None);
@@ -19,9 +21,12 @@ pivots: :func:`.precision.solve_precision_points`).
 
 from __future__ import annotations
 
+import warnings
+from itertools import zip_longest
+
 import numpy as np
 
-from ..core.joints import coupler_points
+from ..core.joints import solve_joints
 from ..core.linkage import FourBar
 from ..core.similarity import Similarity
 from ..curves.alignment import procrustes
@@ -30,7 +35,7 @@ from ..descriptors.harmonic import SAMPLES, harmonic_magnitudes
 from .atlas import ARC_ANGLES, crossing_atlas, default_atlas, partial_atlas
 from .dataset import ATLAS_RANGES
 from .placement import place_fourbar, place_fourbars
-from .precision import solve_precision_points
+from .precision import constraint_violations, linkage_size, solve_precision_points
 from .refine import refine_descriptors, refine_descriptors_batch
 from .sampling import sample_crank_rockers
 from .search import Candidate, Round, point_error
@@ -39,7 +44,8 @@ from .target import arc_fractions
 __all__ = ["Source", "DescriptorSource", "PaperSource", "CrossingSource", "PartialSource", "PrecisionSource",
            "network_proposal",
            "ROUND_REFINEMENT", "QUICK_STARTS", "SCREEN_NFEV", "WIDE_FITS", "MEASURED_PER_FIT", "POLISHED",
-           "POLISH_NFEV"]
+           "POLISH_NFEV", "COMPACT_POOL", "COMPACT_SIZE", "COMPACT_SLACK", "COMPACT_MARGIN",
+           "CLOSE_FIT", "SCREEN_ANGLES"]
 
 #: Descriptor refinement of each round's starts (:func:`refine.refine_descriptors_batch`): the
 #: points of the trial curves and the residual evaluations. The many starts of the wide second
@@ -58,6 +64,20 @@ MEASURED_PER_FIT = 3
 #: The best fitted linkages that get this many further point-fit evaluations at the end.
 POLISHED = 4
 POLISH_NFEV = 200
+#: Of an open path: the nearest sub-arcs of the partial atlas whose size is screened
+#: (:func:`.precision.linkage_size` over the sub-arc's own :data:`SCREEN_ANGLES` samples); those
+#: of size at most :data:`COMPACT_SIZE` are the compact starts.
+COMPACT_POOL = 2000
+COMPACT_SIZE = 4.5
+SCREEN_ANGLES = 16
+#: Of an open path: a fit within this many times the best error and at most this much farther
+#: (relative RMS), or within ``tol``, is as good as the best, and the most compact of those is
+#: the answer.
+COMPACT_SLACK = 2.0
+COMPACT_MARGIN = 0.004
+#: Of an open path: a close fit (relative RMS). While none is, the rest of the laid starts are
+#: fitted in a second round; and only when the best is close are fits as good as it traded for size.
+CLOSE_FIT = 0.006
 
 
 def network_proposal(target, network=None):
@@ -126,6 +146,22 @@ class Source:
         list of Candidate
         """
         raise NotImplementedError
+
+    def choose(self, fitted, target, tol):
+        """The answer among the fits: the best.
+
+        Parameters
+        ----------
+        fitted : list of Candidate
+            Best first.
+        target : Target
+        tol : float
+
+        Returns
+        -------
+        Candidate
+        """
+        return fitted[0]
 
 
 class DescriptorSource(Source):
@@ -254,54 +290,154 @@ class CrossingSource(Source):
 
 class PartialSource(Source):
     """Open paths: the nearest sub-arcs of the partial atlas by the magnitudes of the path's
-    retrace, each laid onto the path by a complex Procrustes fit (both directions, mirror
-    allowed) with each point's crank angle on it; ranked by the Procrustes gap.
+    retrace, and the nearest compact ones (:data:`COMPACT_SIZE`, among :data:`COMPACT_POOL`),
+    each laid onto the path by a complex Procrustes fit (both directions, mirror allowed) with
+    each point's crank angle on it; fitted the best by Procrustes gap and the best compact in
+    turn, the rest by gap in a second round while no fit is within :data:`CLOSE_FIT`; of
+    the fits as good as a close best (:meth:`choose`) the most compact is the answer.
 
     Parameters
     ----------
     atlas : Atlas, optional
         Of kind ``"partial"``; default :func:`atlas.partial_atlas`.
     n_neighbours : int, default 24
-        Nearest sub-arcs laid onto the path; the ``n_fits`` best by Procrustes gap are fitted.
-    n_fits : int, default 8
+        Nearest sub-arcs laid onto the path, and as many nearest compact ones.
+    n_fits : int, default 4
+        Of those, how many are fitted (the best by gap and the best compact ones in turn).
+    max_size : float, optional
+        The linkage's extent (:func:`.precision.linkage_size`) at most this; the compact starts
+        are those of screened size at most ``min(COMPACT_SIZE, max_size)``.
+    bounds : (float, float), optional
+        Lowest and highest link length, in the user's units.
     """
 
-    description, start_angles, accept_placed = "the open path", "in order", False
+    n_rounds, description, start_angles, accept_placed = 2, "the open path", "in order", False
 
-    def __init__(self, atlas=None, *, n_neighbours=24, n_fits=8):
+    def __init__(self, atlas=None, *, n_neighbours=24, n_fits=4, max_size=None, bounds=None):
         self.atlas, self.n_neighbours, self.n_fits = atlas, n_neighbours, n_fits
+        self.max_size, self.bounds, self.compact = max_size, bounds, set()
 
     def _searched(self):
         """The atlas given, or the default (built and cached on first use)."""
         return partial_atlas() if self.atlas is None else self.atlas
 
     def rounds(self, target):
-        # One round: the nearest sub-arcs, as atlas rows.
-        rows = self._searched().nearest(harmonic_magnitudes(target.fit_points, open_path=True), self.n_neighbours).rows
-        return [Round(list(rows), self.n_fits)]
+        # One round: the nearest sub-arcs and the nearest compact ones, as atlas rows.
+        atlas = self._searched()
+        rows = atlas.nearest(harmonic_magnitudes(target.fit_points, open_path=True),
+                             max(COMPACT_POOL, self.n_neighbours)).rows
+        limit = COMPACT_SIZE if self.max_size is None else min(COMPACT_SIZE, self.max_size)
+        compact = rows[_sub_arcs(atlas, rows, SCREEN_ANGLES)[1] <= limit][:self.n_neighbours]
+        self.compact = set(compact.tolist())
+        nearest = rows[:self.n_neighbours]
+        starts = [*nearest, *compact[~np.isin(compact, nearest)]]
+        return [Round(starts, self.n_fits, widen_above=CLOSE_FIT),
+                Round(starts, self.n_fits, options={"skip": self.n_fits})]
 
-    def rank(self, target, starts):
-        # Lay each sub-arc onto the path; by Procrustes gap, with each point's crank angle.
+    def rank(self, target, starts, skip=0):
+        """Lay each sub-arc onto the path, by Procrustes gap with each point's crank angle: the
+        best and the best compact in turn; or, after the first ``skip`` of those, the rest by gap.
+
+        Parameters
+        ----------
+        target : Target
+        starts : list of int
+            Rows of the partial atlas.
+        skip : int, default 0
+
+        Returns
+        -------
+        list of Candidate
+        """
         atlas, z = self._searched(), target.fit_points
         n_arc = SAMPLES // 2 + 1
         path = resample_by_arc_length(z, n_arc, closed=False)
         fractions = arc_fractions(z, closed=False)
-        u = np.linspace(0, 1, 4 * ARC_ANGLES)
         even = np.linspace(0, 1, n_arc)
-        laid = []
-        for row in starts:
-            params = atlas.linkages(row)
-            theta = atlas.columns["start"][row] + atlas.columns["span"][row] * u
-            arc = coupler_points(0.0, params[0], 1.0, params[1], params[2], params[3], params[4], -1, theta)
+        rows = np.asarray(starts, dtype=int)
+        arcs, _, thetas = _sub_arcs(atlas, rows, 4 * ARC_ANGLES)
+        laid, compact = [], []
+        for row, arc, theta in zip(rows, arcs, thetas):
             s = arc_fractions(arc, closed=False)
             sample = np.interp(even, s, arc.real) + 1j * np.interp(even, s, arc.imag)
             gap, factor, offset, mirror, backwards = procrustes(sample, path, mirror=True, reverse=True)
-            fourbar = FourBar.from_params(params)
+            fourbar = FourBar.from_params(atlas.linkages(row))
             own = np.interp(1 - fractions if backwards else fractions, s, theta)   # the normal form's crank angles
             angles = np.angle(factor) - own if mirror else np.angle(factor) + own
             laid.append(Candidate(gap, fourbar, fourbar.moved(Similarity.from_factor(factor, offset, mirror=mirror)),
                                   angles))
-        return sorted(laid, key=lambda item: item.error)
+            compact.append(int(row) in self.compact)
+        order = np.argsort([c.error for c in laid], kind="stable")
+        turns = [[i for i in order if not compact[i]], [i for i in order if compact[i]]]
+        taken = [i for pair in zip_longest(*turns) for i in pair if i is not None]
+        if skip:
+            rest = set(taken[skip:])
+            taken = [i for i in order if i in rest]
+        return [laid[i] for i in taken]
+
+    def choose(self, fitted, target, tol):
+        """The answer among the fits: of those meeting ``max_size`` and ``bounds`` (all, with a
+        warning naming the constraint that binds, if none does), the most compact of those
+        within ``tol`` or as good as the best (:data:`COMPACT_SLACK`, :data:`COMPACT_MARGIN`;
+        when the best is within :data:`CLOSE_FIT`).
+
+        Parameters
+        ----------
+        fitted : list of Candidate
+            Best first.
+        target : Target
+        tol : float
+
+        Returns
+        -------
+        Candidate
+
+        Warns
+        -----
+        UserWarning
+            When no fit meets ``max_size`` and ``bounds``: the best is returned.
+        """
+        fitted = [c for c in fitted if np.isfinite(c.error)] or fitted[:1]
+        sizes = [linkage_size(c.placed, c.angles, target.fit_points) for c in fitted]
+        broken = [constraint_violations(size, np.multiply(c.placed.link_lengths, target.radius), self.max_size,
+                                        self.bounds)
+                  for c, size in zip(fitted, sizes)]
+        allowed = [i for i, b in enumerate(broken) if not b]
+        if not allowed:
+            warnings.warn(f"no crank-rocker found satisfies {' and '.join(broken[0])}; returning the best found",
+                          UserWarning, stacklevel=4)
+            return fitted[0]
+        best = fitted[allowed[0]].error
+        within = min(COMPACT_SLACK * best, best + COMPACT_MARGIN) if best <= CLOSE_FIT else best
+        good = [i for i in allowed if fitted[i].error <= max(tol, within)]
+        return fitted[min(good, key=lambda i: sizes[i])]
+
+
+def _sub_arcs(atlas, rows, n_angles):
+    """The partial atlas's sub-arcs of ``rows`` (normal form), their sizes
+    (:func:`.precision.linkage_size` over their own samples) and their crank angles.
+
+    Parameters
+    ----------
+    atlas : Atlas
+        Of kind ``"partial"``.
+    rows : ndarray of int
+    n_angles : int
+        Crank-angle samples of each sub-arc.
+
+    Returns
+    -------
+    arcs : complex ndarray of shape (len(rows), n_angles)
+    sizes : ndarray of shape (len(rows),)
+    thetas : ndarray of shape (len(rows), n_angles)
+    """
+    p = atlas.linkages(rows).reshape(-1, 5)
+    thetas = atlas.columns["start"][rows][:, None] + atlas.columns["span"][rows][:, None] * np.linspace(0, 1, n_angles)
+    A, B, P = solve_joints(0.0, p[:, :1], 1.0, p[:, 1:2], p[:, 2:3], p[:, 3:4], p[:, 4:5], -1, thetas)
+    centre = P.mean(axis=1, keepdims=True)
+    joints = np.concatenate([A, B, P, np.zeros_like(centre), p[:, :1] + 0j], axis=1)
+    sizes = np.max(np.abs(joints - centre), axis=1) / np.max(np.abs(P - centre), axis=1)
+    return P, sizes, thetas
 
 
 class PrecisionSource(Source):
