@@ -9,7 +9,7 @@ import pytest
 from linkage_lab.synthesis.pipeline import synthesize
 from linkage_lab.synthesis.precision import constraint_violations, linkage_size
 from linkage_lab.synthesis.search import _monotone, in_order
-from linkage_lab.synthesis.sources import COMPACT_SLACK, PartialSource
+from linkage_lab.synthesis.sources import COMPACT_SLACK, PartialSource, roughness
 from linkage_lab.synthesis.target import prepare_target
 from linkage_lab.teaching.evaluation import hand_drawn_strokes
 
@@ -39,11 +39,14 @@ def test_choose_takes_the_most_compact_of_the_fits_as_good_as_the_best(strokes):
     laid = source.rank(target, source.rounds(target)[0].starts)
     sizes = [linkage_size(c.placed, c.angles, target.fit_points) for c in laid]
     big, small = int(np.argmax(sizes)), int(np.argmin(sizes))
-    fits = [laid[big]._replace(error=0.003), laid[small]._replace(error=0.003 * COMPACT_SLACK * 0.99)]
+    allowance = COMPACT_SLACK * min(roughness(target.fit_points), 0.003)
+    fits = [laid[big]._replace(error=0.003), laid[small]._replace(error=0.003 + 0.99 * allowance)]
     assert source.choose(fits, target, 1e-3) is fits[1]
-    fits[1] = fits[1]._replace(error=0.003 * COMPACT_SLACK * 1.01)
+    fits[1] = fits[1]._replace(error=0.003 + 1.01 * allowance)
     assert source.choose(fits, target, 1e-3) is fits[0]
-    far = [laid[big]._replace(error=0.02), laid[small]._replace(error=0.021)]   # the best is not close: no trade
+    within_tol = [laid[big]._replace(error=1e-4), laid[small]._replace(error=0.05)]
+    assert source.choose(within_tol, target, 0.1) is within_tol[1]
+    far = [laid[big]._replace(error=0.02), laid[small]._replace(error=0.0201)]   # the best is not close: no trade
     assert source.choose(far, target, 1e-3) is far[0]
 
 

@@ -44,8 +44,8 @@ from .target import arc_fractions
 __all__ = ["Source", "DescriptorSource", "PaperSource", "CrossingSource", "PartialSource", "PrecisionSource",
            "network_proposal",
            "ROUND_REFINEMENT", "QUICK_STARTS", "SCREEN_NFEV", "WIDE_FITS", "MEASURED_PER_FIT", "POLISHED",
-           "POLISH_NFEV", "COMPACT_POOL", "COMPACT_SIZE", "COMPACT_SLACK", "COMPACT_MARGIN",
-           "CLOSE_FIT", "SCREEN_ANGLES"]
+           "POLISH_NFEV", "COMPACT_POOL", "COMPACT_SIZE", "COMPACT_SLACK", "CLOSE_FIT",
+           "SCREEN_ANGLES", "ROUGHNESS_DEGREE", "roughness"]
 
 #: Descriptor refinement of each round's starts (:func:`refine.refine_descriptors_batch`): the
 #: points of the trial curves and the residual evaluations. The many starts of the wide second
@@ -70,13 +70,14 @@ POLISH_NFEV = 200
 COMPACT_POOL = 2000
 COMPACT_SIZE = 4.5
 SCREEN_ANGLES = 16
-#: Of an open path: a fit within this many times the best error and at most this much farther
-#: (relative RMS), or within ``tol``, is as good as the best, and the most compact of those is
-#: the answer.
-COMPACT_SLACK = 2.0
-COMPACT_MARGIN = 0.004
+#: Of an open path: a fit farther than the best by at most this many times the points' own
+#: roughness (:func:`roughness`: a hand's jitter), or within ``tol``, is as good as the best, and
+#: the most compact of those is the answer.
+COMPACT_SLACK = 1.0
+#: The degree of the smooth curve (in arc length) whose residual is a path's roughness.
+ROUGHNESS_DEGREE = 8
 #: Of an open path: a close fit (relative RMS). While none is, the rest of the laid starts are
-#: fitted in a second round; and only when the best is close are fits as good as it traded for size.
+#: fitted in a second round; only a close best is traded for a more compact fit.
 CLOSE_FIT = 0.006
 
 
@@ -294,7 +295,7 @@ class PartialSource(Source):
     each laid onto the path by a complex Procrustes fit (both directions, mirror allowed) with
     each point's crank angle on it; fitted the best by Procrustes gap and the best compact in
     turn, the rest by gap in a second round while no fit is within :data:`CLOSE_FIT`; of
-    the fits as good as a close best (:meth:`choose`) the most compact is the answer.
+    the fits as good as the best (:meth:`choose`) the most compact is the answer.
 
     Parameters
     ----------
@@ -368,8 +369,8 @@ class PartialSource(Source):
                                   angles))
             compact.append(int(row) in self.compact)
         order = np.argsort([c.error for c in laid], kind="stable")
-        turns = [[i for i in order if not compact[i]], [i for i in order if compact[i]]]
-        taken = [i for pair in zip_longest(*turns) for i in pair if i is not None]
+        turns = zip_longest(order, [i for i in order if compact[i]])
+        taken = list(dict.fromkeys(i for pair in turns for i in pair if i is not None))
         if skip:
             rest = set(taken[skip:])
             taken = [i for i in order if i in rest]
@@ -378,8 +379,8 @@ class PartialSource(Source):
     def choose(self, fitted, target, tol):
         """The answer among the fits: of those meeting ``max_size`` and ``bounds`` (all, with a
         warning naming the constraint that binds, if none does), the most compact of those
-        within ``tol`` or as good as the best (:data:`COMPACT_SLACK`, :data:`COMPACT_MARGIN`;
-        when the best is within :data:`CLOSE_FIT`).
+        within ``tol`` or as good as a close best (one within :data:`CLOSE_FIT`; as good: within
+        :data:`COMPACT_SLACK` times the points' :func:`roughness`, at most the best error, of it).
 
         Parameters
         ----------
@@ -408,9 +409,39 @@ class PartialSource(Source):
                           UserWarning, stacklevel=4)
             return fitted[0]
         best = fitted[allowed[0]].error
-        within = min(COMPACT_SLACK * best, best + COMPACT_MARGIN) if best <= CLOSE_FIT else best
+        within = best + COMPACT_SLACK * min(roughness(target.fit_points), best) if best <= CLOSE_FIT else best
         good = [i for i in allowed if fitted[i].error <= max(tol, within)]
         return fitted[min(good, key=lambda i: sizes[i])]
+
+
+def roughness(points):
+    """An open path's own roughness: the RMS distance of its points from the least-squares
+    curve of degree :data:`ROUGHNESS_DEGREE` (at most a third of the points) in their arc
+    length, for the degrees of freedom left; about the jitter of a hand-drawn stroke, and
+    near 0 for points of a smooth curve.
+
+    Parameters
+    ----------
+    points : complex ndarray of shape (n,)
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> s = np.linspace(0.0, 1.0, 40)
+    >>> bool(roughness(np.exp(1j * s)) < 1e-6)
+    True
+    >>> jitter = 1e-3 * np.random.default_rng(1).normal(size=(40, 2)) @ [1, 1j]
+    >>> bool(0.5e-3 < roughness(np.exp(1j * s) + jitter) < 2e-3)
+    True
+    """
+    z = np.asarray(points, dtype=complex)
+    degree = min(ROUGHNESS_DEGREE, z.size // 3)
+    basis = np.polynomial.chebyshev.chebvander(2 * arc_fractions(z, closed=False) - 1, degree)
+    residual = z - basis @ np.linalg.lstsq(basis, z, rcond=None)[0]
+    return float(np.sqrt(np.sum(np.abs(residual) ** 2) / max(z.size - degree - 1, 1)))
 
 
 def _sub_arcs(atlas, rows, n_angles):
