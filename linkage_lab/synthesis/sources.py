@@ -218,7 +218,11 @@ class PaperSource(Source):
 class CrossingSource(Source):
     """Closed curves that cross themselves: the nearest members of the crossing atlas by the
     magnitudes of the curve's own harmonics, placed by the best similarity; fitted with the
-    points' crank angles started in their order along the curve.
+    points' crank angles started in their order along the curve. A third, widest round is
+    reached only when the second leaves the best fit above ``widen_above``; once the search has
+    gone past the first round, the two best fits get 400 more evaluations at the end (slow
+    valleys, where a fit stopped short of the coupler curve). A target that the first round
+    fits pays for neither.
 
     Parameters
     ----------
@@ -228,24 +232,37 @@ class CrossingSource(Source):
         Neighbours placed in the first round, and how many of them are fitted.
     more_neighbours, more_fits : int, default 48 and 6
         The same for the second round.
+    most_neighbours, most_fits : int, default 240 and 24
+        The same for the third round.
     """
 
-    n_rounds, description, start_angles = 2, "the curve that crosses itself", "in order"
+    n_rounds, description, start_angles = 3, "the curve that crosses itself", "in order"
 
-    def __init__(self, atlas=None, *, n_neighbours=12, n_fits=4, more_neighbours=48, more_fits=6):
+    def __init__(self, atlas=None, *, n_neighbours=12, n_fits=4, more_neighbours=48, more_fits=6,
+                 most_neighbours=240, most_fits=24):
         self.atlas, self.n_neighbours, self.n_fits = atlas, n_neighbours, n_fits
         self.more_neighbours, self.more_fits = more_neighbours, more_fits
+        self.most_neighbours, self.most_fits = most_neighbours, most_fits
+        self.ranked = 0
+
+    @property
+    def polish(self):
+        """``(2, 400)`` once more than one round was ranked, else None."""
+        return (2, 2 * POLISH_NFEV) if self.ranked > 1 else None
 
     def rounds(self, target):
-        # The nearest neighbours, then the farther ones.
+        # The nearest neighbours, then the farther ones, then the farthest.
+        self.ranked = 0
         atlas = crossing_atlas() if self.atlas is None else self.atlas
-        rows = atlas.nearest(harmonic_magnitudes(target.curve), self.n_neighbours + self.more_neighbours).rows
-        params = atlas.linkages(rows)
-        return [Round(list(params[:self.n_neighbours]), self.n_fits),
-                Round(list(params[self.n_neighbours:]), self.more_fits)]
+        first, second = self.n_neighbours, self.n_neighbours + self.more_neighbours
+        rows = atlas.nearest(harmonic_magnitudes(target.curve), second + self.most_neighbours).rows
+        params = list(atlas.linkages(rows))
+        return [Round(params[:first], self.n_fits), Round(params[first:second], self.more_fits),
+                Round(params[second:], self.most_fits)]
 
     def rank(self, target, starts):
         # Place each start on the target's smooth curve, all at once; by point error.
+        self.ranked += 1
         fourbars = [FourBar.from_params(params) for params in starts]
         placed = place_fourbars(fourbars, target.curve)[0]
         return sorted((Candidate(point_error(p, target, n_points=720), fb, p) for fb, p in zip(fourbars, placed)),
