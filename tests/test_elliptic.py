@@ -122,8 +122,12 @@ def test_open_path_descriptors_are_free_of_the_same(seed, transform):
 
 # KNOWN DEFECT, found by .ci/run (seed 2238) and the same on the code before the restructure: of the seeds
 # 0-10,000, four (5295, 7326, 8508, 9301) give descriptors that differ by 0.14-0.38 between the two samplings
-# (the normalisation takes another branch), and three (2022, 2238, 4982) exceed 2e-3 by 2.2e-3-2.8e-3. The
-# examples are fixed (derandomize) until the normalisation is made stable; see session 4's closing note.
+# (the normalisation takes another branch), and four (2022, 2238, 4982, 6334) exceed 2e-3 by 2.1e-3-2.8e-3
+# (the polygons' O(h^2) error). The examples are fixed (derandomize). Session 5 measured why another rule
+# does not cure it: the normal form picks one of two half-turn images (and of two mirror images) by the sign
+# of a quantity odd under that symmetry, and every such quantity is zero somewhere, where the sampling noise
+# (about 1e-4 here) decides; 42 rules tried (largest |Re| or |Z|, sums, cubic and |x| x weightings of the even
+# harmonics' real parts; the same of the imaginary parts for the mirror) all flip on 2-10 of these seeds.
 @settings(derandomize=True)
 @given(st.integers(0, 10_000))
 def test_arc_length_descriptors_do_not_depend_on_the_spacing(seed):
