@@ -36,6 +36,15 @@ __all__ = ["Problem", "normal_form_points", "screen_starts", "initial_unknowns",
 MARGIN = 1e-7
 #: The smallest r5 (crank lengths) kept while fitting.
 R5_MIN = 1e-9
+#: Starts of the same branch and crank direction whose unknowns come this close (largest
+#: difference, angles modulo a turn) are one: the worse follows the better from then on.
+MERGE = 1e-3
+#: Geodesic acceleration of the Levenberg-Marquardt steps (:func:`refine`): the finite-difference
+#: probe along the step (a fraction of it), and the largest acceleration kept, relative to the step.
+PROBE = 0.1
+ACCELERATION = 1.5
+#: Iterations between the checks for stalled and merged starts.
+CHECK_EVERY = 25
 
 
 class Problem:
@@ -212,7 +221,10 @@ def refine(problem, U, branch, sigma, *, max_iter=2000, stop=1e-13, stall=True):
     stays a crank-rocker. Each start keeps its own damping (Nielsen's update, by the ratio of
     the actual to the predicted gain); a start stops when its residual falls below ``stop``
     (relative RMS), when its damping grows past 1e12 (no step improves it any more) or, with ``stall``, when its cost is
-    not halved in 25 iterations.
+    not halved in :data:`CHECK_EVERY` iterations. At each such check, an active start that has
+    come within :data:`MERGE` of a better one (same branch and direction) stops and ends as
+    that one's twin: many starts run into the same few solutions, and refining each of them to
+    round-off took most of the time.
 
     Parameters
     ----------
@@ -238,6 +250,7 @@ def refine(problem, U, branch, sigma, *, max_iter=2000, stop=1e-13, stall=True):
     damping, growth = np.full(len(U), 1e-3), np.full(len(U), 2.0)
     active = np.ones(len(U), bool)
     checkpoint = np.full(len(U), np.inf)
+    twin = np.full(len(U), -1)
     for iteration in range(max_iter):
         idx = np.flatnonzero(active)
         if not len(idx):
@@ -249,6 +262,14 @@ def refine(problem, U, branch, sigma, *, max_iter=2000, stop=1e-13, stall=True):
         diag = np.diagonal(H, axis1=1, axis2=2)
         H = H + (damping[idx, None] * diag + 1e-15)[:, :, None] * np.eye(H.shape[1])
         step = np.linalg.solve(H, -g)[:, :, 0]
+        # geodesic acceleration (Transtrum & Sethna 2012): the residual's second derivative along the
+        # step by a finite difference, corrected for; kept where it is at most ACCELERATION times the step
+        second = (problem.rows(U[idx] + PROBE * step, branch[idx], sigma[idx])[0] - Ra
+                  - PROBE * np.einsum("bij,bj->bi", Ja, step)) * (2 / PROBE ** 2)
+        accel = np.linalg.solve(H, -(Jt @ second[:, :, None]))[:, :, 0]
+        size = np.linalg.norm(step, axis=1)
+        ok = np.isfinite(accel).all(axis=1) & (np.linalg.norm(accel, axis=1) <= ACCELERATION * size)
+        step = np.where(ok[:, None], step + 0.5 * accel, step)
         trial = np.maximum(U[idx] + step, problem.lower_bounds(U.shape[1]))   # projected onto the box
         predicted = cost[idx] - np.sum((R[idx] + np.einsum("bij,bj->bi", J[idx], trial - U[idx])) ** 2, axis=1)
         Rt, Jt, feasible = problem.rows(trial, branch[idx], sigma[idx])
@@ -264,7 +285,34 @@ def refine(problem, U, branch, sigma, *, max_iter=2000, stop=1e-13, stall=True):
         growth[bad] *= 2
         rms = np.sqrt(cost)
         active = (rms > stop) & (damping < 1e12)
-        if stall and iteration % 25 == 24:  # stalled: the cost not halved in 25 iterations
-            active &= cost < 0.5 * checkpoint
-            checkpoint = cost.copy()
+        if iteration % CHECK_EVERY == CHECK_EVERY - 1:
+            if stall:  # stalled: the cost not halved since the last check
+                active &= cost < 0.5 * checkpoint
+                checkpoint = cost.copy()
+            twin = _merge(problem, U, branch, sigma, cost, active, twin)
+            active &= twin < 0
+    merged = np.flatnonzero(twin >= 0)
+    into = twin[merged]
+    while np.any(twin[into] >= 0):        # a twin of a twin: follow it to the start that went on
+        into = np.where(twin[into] >= 0, twin[into], into)
+    U[merged], cost[merged] = U[into], cost[into]
     return U, np.sqrt(cost)
+
+
+def _merge(problem, U, branch, sigma, cost, active, twin):
+    """``twin`` (B,) with each active start that has come within :data:`MERGE` of a better one
+    (same branch and direction, not itself a twin) pointed at the best such (-1: none)."""
+    twin = twin.copy()
+    angular = [4] + ([5] if problem.mode != "absolute" else [])
+    live = np.flatnonzero(twin < 0)
+    gap = np.abs(U[live, None, :] - U[None, live, :])
+    gap[..., angular] = np.abs(np.angle(np.exp(1j * (U[live, None][..., angular] - U[None, live][..., angular]))))
+    near = (np.max(gap, axis=2) < MERGE) & (branch[live, None] == branch[None, live]) & \
+        (sigma[live, None] == sigma[None, live])
+    ci, cj = cost[live, None], cost[None, live]
+    near &= (ci > cj) | ((ci == cj) & (live[:, None] > live[None, :]))     # the worse, or the later of equals
+    near &= active[live, None]
+    has = near.any(axis=1)
+    better = np.where(near, cost[None, live], np.inf).argmin(axis=1)
+    twin[live[has]] = live[better[has]]
+    return twin

@@ -26,7 +26,8 @@ from ._precision_fit import Problem, initial_unknowns, refine, screen_starts
 __all__ = ["PrecisionSolution", "max_exact_points", "solve_precision_points", "check_precision_points",
            "check_timing", "as_pivot", "check_constraints", "linkage_size"]
 
-#: How many of the nearly converged starts are refined on without the stall rule.
+#: How many of the nearly converged starts are refined on without the stall rule, when no
+#: start passes the points within ``tol`` yet.
 POLISHED = 4
 #: When no start of the first round passes points that can be passed exactly, a second round
 #: (fresh starts) of this many times as many.
@@ -398,7 +399,7 @@ def solve_precision_points(points, *, timing=None, crank_pivot=None, ground_angl
     for size in (n_starts, SECOND_ROUND * n_starts):
         U, branches, sigmas = initial_unknowns(problem, screen_starts(problem, size, 8 * size, rng))
         U, rms = refine(problem, U, branches, sigmas)
-        close = np.flatnonzero((rms > tol * 1e-3) & (rms < 1e-3))
+        close = np.flatnonzero((rms > tol) & (rms < 1e-3)) if not np.any(rms <= tol) else np.array([], int)
         close = close[np.argsort(rms[close])][:POLISHED]   # slow valleys: go on without the stall rule
         U[close], rms[close] = refine(problem, U[close], branches[close], sigmas[close], max_iter=800, stall=False)
         found += [s for s in (_solution(problem, u, b, sg, z, pivot, tol) for u, b, sg in zip(U, branches, sigmas))
