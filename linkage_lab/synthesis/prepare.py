@@ -3,25 +3,31 @@
 ``python -m linkage_lab prepare [--cache DIR] [--check]`` runs :func:`prepare`: the training and
 test sets, the three atlases (with their search arrays) and the networks the notebooks train,
 each written atomically into the cache (see :mod:`linkage_lab.cache`), so that a class's first
-synthesis of each kind reads memory-mapped files instead of building them. A hub prepares the
+synthesis of each kind reads memory-mapped files instead of building them. The parts are built
+in as many worker processes as there are cores (two at most, forked), the longest first, so
+that the networks' training (one core) runs beside the atlases' builds. A hub prepares the
 cache once in its image and makes it read-only; students put it first on their search path,
 ``LINKAGE_LAB_CACHE=/srv/linkage_lab:~/.cache/linkage_lab``.
 """
 
 from __future__ import annotations
 
+import multiprocessing
 import os
+import resource
 import time
+import warnings
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..cache import NotCached, watch, writable_cache_dir
 from .atlas import crossing_atlas, default_atlas, partial_atlas
-from .dataset import build_dataset, quiet_builds
+from .dataset import _available_cores, build_dataset, quiet_builds
 from .network import paper_network
 
-__all__ = ["PARTS", "Part", "PartStatus", "prepare", "check_prepared", "describe"]
+__all__ = ["PARTS", "Part", "PartStatus", "prepare", "check_prepared", "describe", "summed_peak_mb"]
 
 
 @dataclass(frozen=True)
@@ -35,13 +41,17 @@ class Part:
     build : callable
         Builds it through the cache (or reads it, when the cache holds it).
     seconds : float
-        About how long it takes to build on two cores (the progress bar's weight).
+        About how long it takes to build on two cores (the progress bar's weight; the longest
+        are started first).
+    needs : tuple of str, default ()
+        The names of parts it reads (built before it starts, so that nothing is built twice).
     """
 
     name: str
     used_by: str
     build: callable
     seconds: float
+    needs: tuple = ()
 
 
 def _networks():
@@ -61,7 +71,8 @@ PARTS = (
          crossing_atlas.__wrapped__, 20),
     Part("the partial atlas (20,000 linkages x 72 sub-arcs)", 'synthesize(mode="partial")',
          partial_atlas.__wrapped__, 25),
-    Part("the trained networks (500, 1,000, 2,000 linkages; 64 x 64)", "notebooks 12, 18", _networks, 15),
+    Part("the trained networks (500, 1,000, 2,000 linkages; 64 x 64)", "notebooks 12, 18", _networks, 15,
+         needs=("the training set (5,000 linkages)",)),
 )
 
 
@@ -78,12 +89,40 @@ class PartStatus:
         The first of its files that is not there (``check``), or None.
     seconds : float
         How long building (or finding) it took.
+    peak_mb : float
+        The peak memory (maximum resident set) of the process that built it, by then (``prepare``).
+    pid : int
+        That process's id (``prepare``), or 0.
     """
 
     part: Part
     files: list = field(default_factory=list)
     missing: str | None = None
     seconds: float = 0.0
+    peak_mb: float = 0.0
+    pid: int = 0
+
+
+def summed_peak_mb(statuses):
+    """The peak memory of ``prepare``: this process's and each of its workers', summed.
+
+    An upper bound of the memory all of them held at once (each process's peak counts, and the
+    pages a forked worker shares with this process count in both).
+
+    Parameters
+    ----------
+    statuses : list of PartStatus
+        From :func:`prepare`.
+
+    Returns
+    -------
+    float
+        MB.
+    """
+    workers = {}
+    for status in statuses:
+        workers[status.pid] = max(workers.get(status.pid, 0.0), status.peak_mb)
+    return _peak_mb() + sum(workers.values())
 
 
 @contextmanager
@@ -103,8 +142,33 @@ def _cache_at(folder):
             os.environ["LINKAGE_LAB_CACHE"] = before
 
 
+def _peak_mb():
+    """This process's peak resident memory so far, in MB."""
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+def _build_part(index):
+    """Build ``PARTS[index]`` (in a worker): its files, seconds, the worker's id and peak memory,
+    and the warnings it gave (``(message, category)``, for the parent to give again)."""
+    start = time.perf_counter()
+    with quiet_builds(), watch() as used, warnings.catch_warnings(record=True) as given:
+        warnings.simplefilter("always")
+        PARTS[index].build()
+    return (sorted(set(used)), time.perf_counter() - start, os.getpid(), _peak_mb(),
+            [(str(w.message), w.category) for w in given])
+
+
+def _next_part(waiting, done):
+    """Of the parts ``waiting`` (indexes of PARTS), the longest whose ``needs`` are all ``done``, or None."""
+    ready = [i for i in waiting if all(name in done for name in PARTS[i].needs)]
+    return max(ready, key=lambda i: PARTS[i].seconds, default=None)
+
+
 def prepare(cache=None, progress=True):
     """Build every part of :data:`PARTS` that the cache lacks (about a minute on two cores).
+
+    The parts are built in worker processes (one per core, two at most), the longest first and
+    each after the parts it ``needs``.
 
     Parameters
     ----------
@@ -112,13 +176,14 @@ def prepare(cache=None, progress=True):
         The folder to build into (created if missing); default: the first writable location of
         ``LINKAGE_LAB_CACHE`` (parts found earlier on that search path are not built again).
     progress : bool, default True
-        One progress bar that names each part as it is built.
+        One progress bar that names the parts being built.
 
     Returns
     -------
     folder : pathlib.Path
         Where new files went.
     statuses : list of PartStatus
+        In the order of :data:`PARTS`.
 
     Raises
     ------
@@ -129,18 +194,26 @@ def prepare(cache=None, progress=True):
 
     with _cache_at(cache):
         folder = writable_cache_dir()
-        statuses = []
+        statuses, waiting, running = {}, list(range(len(PARTS))), {}
+        workers = max(1, min(2, _available_cores(), len(PARTS)))
         total = sum(part.seconds for part in PARTS)
         with tqdm(total=total, disable=not progress, unit="s", bar_format="{desc} {bar} [{elapsed}]") as bar, \
-                quiet_builds():
-            for part in PARTS:
-                bar.set_description_str(f"building {part.name}")
-                start = time.perf_counter()
-                with watch() as used:
-                    part.build()
-                statuses.append(PartStatus(part, sorted(set(used)), None, time.perf_counter() - start))
-                bar.update(part.seconds)
-    return folder, statuses
+                ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork")) as pool:
+            while waiting or running:
+                built = {PARTS[i].name for i in statuses}
+                while len(running) < workers and (index := _next_part(waiting, built)) is not None:
+                    waiting.remove(index)
+                    running[pool.submit(_build_part, index)] = index
+                bar.set_description_str("building " + ", ".join(PARTS[i].name for i in sorted(running.values())))
+                finished, _ = wait(running, return_when=FIRST_COMPLETED)
+                for future in finished:
+                    index = running.pop(future)
+                    files, seconds, pid, peak, given = future.result()
+                    for message, category in given:
+                        warnings.warn(message, category, stacklevel=2)
+                    statuses[index] = PartStatus(PARTS[index], files, None, seconds, peak, pid)
+                    bar.update(PARTS[index].seconds)
+    return folder, [statuses[i] for i in range(len(PARTS))]
 
 
 def check_prepared(cache=None):
@@ -184,6 +257,7 @@ def describe(statuses, folder=None):
     list of str
     """
     lines = [] if folder is None else [f"prepared {Path(folder)}"]
+    workers = {status.pid for status in statuses if status.pid}
     for status in statuses:
         if status.missing:
             lines.append(f"missing  {status.part.name}: no {status.missing} (used by {status.part.used_by})")
@@ -192,4 +266,7 @@ def describe(statuses, folder=None):
             size = sum(path.stat().st_size for path in status.files if path.exists()) / 1e6
             lines.append(f"ok       {status.part.name}: {len(status.files)} file(s), {size:.0f} MB in "
                          f"{', '.join(places)} ({status.seconds:.1f} s)")
+    if workers:
+        lines.append(f"peak memory {summed_peak_mb(statuses):.0f} MB (this process and its {len(workers)} "
+                     "worker(s), each one's peak, summed)")
     return lines
