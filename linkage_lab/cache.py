@@ -193,10 +193,16 @@ def _read_only(path):
         return False
 
 
-def _unusable(path):
-    """Why files cannot be written in the directory ``path`` (creating it), or None if they can."""
+def _unusable(path, create=True):
+    """Why files cannot be written in the directory ``path`` (creating it), or None if they can.
+
+    With ``create=False`` a missing ``path`` is not created: it is usable if its nearest existing
+    parent is a directory this process may write to."""
     if _read_only(path):
         return "read-only: no one may write there"
+    if not create and not os.path.lexists(path):
+        parent = next(p for p in path.parents if os.path.lexists(p))
+        return None if parent.is_dir() and os.access(parent, os.W_OK | os.X_OK) else "cannot be created"
     try:
         path.mkdir(parents=True, exist_ok=True)
         with tempfile.NamedTemporaryFile(dir=path, prefix=".probe-"):
@@ -460,7 +466,8 @@ def cached(prefix, settings, build, read, write, mismatch=None, *, stacklevel=4)
 def _read_locations(may_fall_back):
     """The locations to read from: :func:`cache_dirs`, then the temporary fallback if in use."""
     locations = cache_dirs()
-    if may_fall_back and all(_unusable(loc) is not None for loc in locations):
+    # nothing is created to find out (a personal location stays absent until a file is written)
+    if may_fall_back and all(_unusable(loc, create=False) is not None for loc in locations):
         with contextlib.suppress(OSError):      # cache_dir() says so, and warns, when it writes
             locations.append(_temporary_cache_dir())
     return locations

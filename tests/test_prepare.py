@@ -44,11 +44,10 @@ def small_parts(monkeypatch):
     return prep.PARTS
 
 
-def child(code, env, user=None):
-    """Run ``code`` (after SMALL_PARTS) in a fresh interpreter with ``env``; its completed process."""
-    command = [sys.executable, "-W", "error::RuntimeWarning", "-c", SMALL_PARTS + code]
-    if user is not None:
-        command = ["runuser", "-u", user, "--", *command]
+def child(code, env, prefix=()):
+    """Run ``code`` (after SMALL_PARTS) in a fresh interpreter with ``env``, after the command
+    ``prefix`` (``runuser -u nobody --``, say); its completed process."""
+    command = [*prefix, sys.executable, "-W", "error::RuntimeWarning", "-c", SMALL_PARTS + code]
     return subprocess.run(command, capture_output=True, text=True, env={**os.environ, **env, "PYTHONPATH": str(ROOT)},
                           cwd=ROOT, check=False, timeout=300)
 
@@ -206,20 +205,50 @@ def test_a_cache_prepared_by_another_version_is_not_used(shared, tmp_path):
     assert len(list(personal.iterdir())) == 5
 
 
+#: Ways to run a process that cannot write what root made read-only: as the user nobody, or as
+#: root without any capability (without CAP_DAC_OVERRIDE, root obeys the files' modes).
+OTHER_USERS = {"nobody": (["runuser", "-u", "nobody", "--"], "nobody"),
+               "root without capabilities": (["setpriv", "--bounding-set=-all", "--inh-caps=-all", "--"], None)}
+
+
+def another_user(shared):
+    """A command prefix that runs a process which reads ``shared`` but cannot write it, and the
+    owner its home must have (None: root); skips only where no way of :data:`OTHER_USERS` works.
+
+    Each way is probed: the process must import linkage_lab and fail to create a file in
+    ``shared`` (made read-only first for root without capabilities, who owns it)."""
+    if os.geteuid() != 0:
+        pytest.skip("needs root, to run a process as another user or without root's capabilities")
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    probe = (f"import os, linkage_lab\ntry:\n    open(os.path.join({str(shared)!r}, 'probe'), 'x').close()\n"
+             "except PermissionError:\n    print('cannot write')\nelse:\n    print('wrote')\n")
+    reasons = []
+    for way, (prefix, owner) in OTHER_USERS.items():
+        if shutil.which(prefix[0]) is None:
+            reasons.append(f"no {prefix[0]}")
+            continue
+        if owner is None:
+            read_only(shared)
+        done = subprocess.run([*prefix, sys.executable, "-c", probe], capture_output=True, text=True, env=env,
+                              cwd=ROOT, check=False)
+        if done.returncode == 0 and done.stdout.strip() == "cannot write":
+            return prefix, owner
+        (shared / "probe").unlink(missing_ok=True)
+        reasons.append(f"{way}: {(done.stdout + done.stderr).strip()[-200:]}")
+    pytest.skip("no process here that reads the cache but cannot write it: " + "; ".join(reasons))
+
+
 def test_another_user_reads_the_prepared_cache_and_writes_only_their_own(shared, tmp_path):
-    """As a student on a hub: another account, the shared cache not theirs (root prepared it)."""
-    if os.geteuid() != 0 or shutil.which("runuser") is None:
-        pytest.skip("needs root and runuser to run a process as the user nobody")
-    probe = subprocess.run(["runuser", "-u", "nobody", "--", sys.executable, "-c", "import numpy, linkage_lab"],
-                           capture_output=True, text=True, env={**os.environ, "PYTHONPATH": str(ROOT)}, check=False)
-    if probe.returncode:
-        pytest.skip(f"the user nobody cannot run this interpreter and package here: {probe.stderr.strip()[-200:]}")
-    before = snapshot(shared)                 # writable by root, not by nobody: no chmod needed
-    home = Path(tempfile.mkdtemp(prefix="linkage-lab-nobody-"))
+    """As a student on a hub: another account (or root without its capabilities), the shared
+    cache not theirs to write (root prepared it)."""
+    prefix, owner = another_user(shared)
+    before = snapshot(shared)
+    home = Path(tempfile.mkdtemp(prefix="linkage-lab-student-"))
     try:
-        shutil.chown(home, "nobody")
+        if owner is not None:
+            shutil.chown(home, owner)
         done = child(USE_ALL_PARTS, {"LINKAGE_LAB_CACHE": os.pathsep.join([str(shared), str(home / "cache")]),
-                                     "HOME": str(home)}, user="nobody")
+                                     "HOME": str(home)}, prefix=prefix)
         assert done.returncode == 0 and done.stderr == "", done.stderr
         assert snapshot(shared) == before and not (home / "cache").exists()
     finally:
