@@ -10,7 +10,8 @@ Three kinds of target, as a class draws them:
 * an open path, ``mode="partial"``: ``data/open_arc.csv``, the first held-out open arc (44 points).
 
 0. **Prepare**: ``python -m linkage_lab prepare --cache EMPTY`` into a new empty folder: wall
-   time, CPU time (user + system) and peak RSS of that process (``os.wait4``). The folder is then
+   time, CPU time (user + system, its worker processes' included: ``os.wait4``) and the peak RSS
+   of it and its workers, each one's summed (the line ``prepare`` prints). The folder is then
    made read-only (``chmod a-w``, as binder/postBuild does) and is the warm cache of what follows,
    as ``LINKAGE_LAB_CACHE=PREPARED:PERSONAL`` with an empty personal part (as on a hub); the
    script checks that nothing was written to either.
@@ -101,14 +102,20 @@ def environment(cache):
 
 
 def prepare(folder):
-    """``python -m linkage_lab prepare --cache folder`` in a fresh process: wall s, CPU s, peak RSS MB."""
+    """``python -m linkage_lab prepare --cache folder`` in a fresh process: wall s, CPU s (its
+    workers' included), and the peak RSS MB of it and its worker processes, each one's summed
+    (the ``peak memory`` line it prints; ``os.wait4`` gives the largest single one only)."""
     start = time.perf_counter()
-    child = subprocess.Popen([sys.executable, "-m", "linkage_lab", "prepare", "--cache", str(folder)],
-                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    _, status, usage = os.wait4(child.pid, 0)
-    if os.waitstatus_to_exitcode(status):
-        raise SystemExit(f"prepare failed: exit code {os.waitstatus_to_exitcode(status)}")
-    return time.perf_counter() - start, usage.ru_utime + usage.ru_stime, usage.ru_maxrss / 1024
+    with tempfile.TemporaryFile("w+") as out:
+        child = subprocess.Popen([sys.executable, "-m", "linkage_lab", "prepare", "--cache", str(folder)],
+                                 stdout=out, stderr=subprocess.DEVNULL, text=True)
+        _, status, usage = os.wait4(child.pid, 0)
+        wall = time.perf_counter() - start
+        if os.waitstatus_to_exitcode(status):
+            raise SystemExit(f"prepare failed: exit code {os.waitstatus_to_exitcode(status)}")
+        out.seek(0)
+        summed = [line.split()[2] for line in out if line.startswith("peak memory ")]
+    return wall, usage.ru_utime + usage.ru_stime, float(summed[0]) if summed else usage.ru_maxrss / 1024
 
 
 def listing(folder):
@@ -191,7 +198,8 @@ def main():
 
 def tables(args, cache, prepare_wall, prepare_cpu, prepare_peak):
     """Time the first calls, warm (``cache``) and cold, and measure the kernels' memory; print the tables."""
-    print("| `python -m linkage_lab prepare` into an empty folder | wall s | CPU s (user + system) | peak RSS MB |\n"
+    print("| `python -m linkage_lab prepare` into an empty folder | wall s | CPU s (user + system) | "
+          "peak RSS MB (processes summed) |\n"
           f"|---|---:|---:|---:|\n| all parts | {prepare_wall:.1f} | {prepare_cpu:.1f} | {prepare_peak:.0f} |\n")
     warm = {kind: first_calls(kind, args.repeats, cache) for kind in KINDS}
     cold = {kind: first_calls(kind, args.repeats) for kind in KINDS} if args.cold else None
