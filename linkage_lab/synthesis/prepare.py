@@ -93,6 +93,8 @@ class PartStatus:
         The peak memory (maximum resident set) of the process that built it, by then (``prepare``).
     pid : int
         That process's id (``prepare``), or 0.
+    cpu_seconds : float
+        The processor time (user + system, all its threads) that process spent on it (``prepare``).
     """
 
     part: Part
@@ -101,6 +103,7 @@ class PartStatus:
     seconds: float = 0.0
     peak_mb: float = 0.0
     pid: int = 0
+    cpu_seconds: float = 0.0
 
 
 def summed_peak_mb(statuses):
@@ -147,14 +150,20 @@ def _peak_mb():
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
+def _cpu_seconds():
+    """This process's processor time so far (user + system, all threads)."""
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    return usage.ru_utime + usage.ru_stime
+
+
 def _build_part(index):
-    """Build ``PARTS[index]`` (in a worker): its files, seconds, the worker's id and peak memory,
-    and the warnings it gave (``(message, category)``, for the parent to give again)."""
-    start = time.perf_counter()
+    """Build ``PARTS[index]`` (in a worker): its files, seconds, the worker's id, peak memory and
+    processor seconds, and the warnings it gave (``(message, category)``, for the parent to give again)."""
+    start, cpu = time.perf_counter(), _cpu_seconds()
     with quiet_builds(), watch() as used, warnings.catch_warnings(record=True) as given:
         warnings.simplefilter("always")
         PARTS[index].build()
-    return (sorted(set(used)), time.perf_counter() - start, os.getpid(), _peak_mb(),
+    return (sorted(set(used)), time.perf_counter() - start, os.getpid(), _peak_mb(), _cpu_seconds() - cpu,
             [(str(w.message), w.category) for w in given])
 
 
@@ -208,10 +217,10 @@ def prepare(cache=None, progress=True):
                 finished, _ = wait(running, return_when=FIRST_COMPLETED)
                 for future in finished:
                     index = running.pop(future)
-                    files, seconds, pid, peak, given = future.result()
+                    files, seconds, pid, peak, cpu, given = future.result()
                     for message, category in given:
                         warnings.warn(message, category, stacklevel=2)
-                    statuses[index] = PartStatus(PARTS[index], files, None, seconds, peak, pid)
+                    statuses[index] = PartStatus(PARTS[index], files, None, seconds, peak, pid, cpu)
                     bar.update(PARTS[index].seconds)
     return folder, [statuses[i] for i in range(len(PARTS))]
 
@@ -265,7 +274,8 @@ def describe(statuses, folder=None):
             places = sorted({str(path.parent) for path in status.files})
             size = sum(path.stat().st_size for path in status.files if path.exists()) / 1e6
             lines.append(f"ok       {status.part.name}: {len(status.files)} file(s), {size:.0f} MB in "
-                         f"{', '.join(places)} ({status.seconds:.1f} s)")
+                         f"{', '.join(places)} ({status.seconds:.1f} s"
+                         + (f", {status.cpu_seconds:.1f} CPU s)" if status.pid else ")"))
     if workers:
         lines.append(f"peak memory {summed_peak_mb(statuses):.0f} MB (this process and its {len(workers)} "
                      "worker(s), each one's peak, summed)")
