@@ -97,7 +97,7 @@ def test_prepare_builds_every_part_and_check_then_finds_them_all(tmp_path, small
     assert len(lines) == len(small_parts) and all(line.startswith("ok") for line in lines)
 
 
-def test_prepare_builds_in_worker_processes_the_longest_first_and_after_what_a_part_needs(tmp_path, monkeypatch):
+def test_prepare_builds_in_worker_processes_in_order_each_after_what_it_needs(tmp_path, monkeypatch):
     order = tmp_path / "order"
 
     def part(name, seconds, needs=()):
@@ -107,10 +107,10 @@ def test_prepare_builds_in_worker_processes_the_longest_first_and_after_what_a_p
         return prep.Part(name, "tests", build, seconds, needs)
 
     monkeypatch.setattr(prep, "_available_cores", lambda: 1)              # one worker: one part at a time
-    monkeypatch.setattr(prep, "PARTS", (part("short", 1), part("needs short", 9, ("short",)), part("long", 5)))
+    monkeypatch.setattr(prep, "PARTS", (part("needs last", 9, ("last",)), part("first", 1), part("last", 5)))
     folder, statuses = prep.prepare(tmp_path / "cache", progress=False)
-    assert order.read_text().split("\n")[:-1] == ["long", "short", "needs short"]
-    assert [s.part.name for s in statuses] == ["short", "needs short", "long"]    # reported in PARTS' order
+    assert order.read_text().split("\n")[:-1] == ["first", "last", "needs last"]
+    assert [s.part.name for s in statuses] == ["needs last", "first", "last"]    # reported in PARTS' order
     assert all(s.pid and s.pid != os.getpid() and s.peak_mb > 0 for s in statuses)
     last = prep.describe(statuses, folder)[-1]
     assert last.startswith("peak memory ") and "1 worker(s)" in last

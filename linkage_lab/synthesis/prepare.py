@@ -4,9 +4,11 @@
 test sets, the three atlases (with their search arrays) and the networks the notebooks train,
 each written atomically into the cache (see :mod:`linkage_lab.cache`), so that a class's first
 synthesis of each kind reads memory-mapped files instead of building them. The parts are built
-in as many worker processes as there are cores (two at most, forked), the longest first, so
-that the networks' training (one core) runs beside the atlases' builds. A hub prepares the
-cache once in its image and makes it read-only; students put it first on their search path,
+in as many worker processes as there are cores (two at most, forked), in the order of
+:data:`PARTS`, each once the parts it needs are built: the networks' training (one core) starts
+beside the partial atlas (the longest), and the other atlases (all cores) keep both busy to the
+end. A hub prepares the cache once in its image and makes it read-only; students put it first
+on their search path,
 ``LINKAGE_LAB_CACHE=/srv/linkage_lab:~/.cache/linkage_lab``.
 """
 
@@ -41,8 +43,7 @@ class Part:
     build : callable
         Builds it through the cache (or reads it, when the cache holds it).
     seconds : float
-        About how long it takes to build on two cores (the progress bar's weight; the longest
-        are started first).
+        About how long it takes to build on two cores (the progress bar's weight).
     needs : tuple of str, default ()
         The names of parts it reads (built before it starts, so that nothing is built twice).
     """
@@ -59,20 +60,21 @@ def _networks():
     return [paper_network(n) for n in (500, 1000, 2000)] + [paper_network(5000, hidden_layer_sizes=(64, 64))]
 
 
-#: What ``prepare`` builds, in order (``__wrapped__``: past the per-process memory caches, to the files).
+#: What ``prepare`` builds, in the order it starts them (``__wrapped__``: past the per-process
+#: memory caches, to the files).
 PARTS = (
     Part("the training set (5,000 linkages)", "synthesize(method='paper'), notebooks 06, 10, 12, 18",
          lambda: build_dataset(5000, seed=0), 1),
     Part("the test sets (1,000 and 300 linkages)", "notebooks 06, 12, 18",
          lambda: (build_dataset(1000, seed=1), build_dataset(300, seed=77)), 1),
+    Part("the trained networks (500, 1,000, 2,000 linkages; 64 x 64)", "notebooks 12, 18", _networks, 15,
+         needs=("the training set (5,000 linkages)",)),
+    Part("the partial atlas (20,000 linkages x 72 sub-arcs)", 'synthesize(mode="partial")',
+         partial_atlas.__wrapped__, 25),
     Part("the descriptor atlas (200,000 linkages)", "synthesize of a simple closed curve",
          default_atlas.__wrapped__, 20),
     Part("the crossing atlas (150,000 linkages)", "synthesize of a self-crossing curve",
          crossing_atlas.__wrapped__, 20),
-    Part("the partial atlas (20,000 linkages x 72 sub-arcs)", 'synthesize(mode="partial")',
-         partial_atlas.__wrapped__, 25),
-    Part("the trained networks (500, 1,000, 2,000 linkages; 64 x 64)", "notebooks 12, 18", _networks, 15,
-         needs=("the training set (5,000 linkages)",)),
 )
 
 
@@ -168,16 +170,15 @@ def _build_part(index):
 
 
 def _next_part(waiting, done):
-    """Of the parts ``waiting`` (indexes of PARTS), the longest whose ``needs`` are all ``done``, or None."""
-    ready = [i for i in waiting if all(name in done for name in PARTS[i].needs)]
-    return max(ready, key=lambda i: PARTS[i].seconds, default=None)
+    """Of the parts ``waiting`` (indexes of PARTS, in order), the first whose ``needs`` are all ``done``, or None."""
+    return next((i for i in waiting if all(name in done for name in PARTS[i].needs)), None)
 
 
 def prepare(cache=None, progress=True):
     """Build every part of :data:`PARTS` that the cache lacks (about a minute on two cores).
 
-    The parts are built in worker processes (one per core, two at most), the longest first and
-    each after the parts it ``needs``.
+    The parts are built in worker processes (one per core, two at most), in the order of
+    :data:`PARTS`, each once the parts it ``needs`` are built.
 
     Parameters
     ----------
