@@ -117,6 +117,14 @@ def test_prepare_builds_in_worker_processes_in_order_each_after_what_it_needs(tm
     assert float(last.split()[2]) >= max(s.peak_mb for s in statuses)
 
 
+def test_prepare_builds_in_one_thread_where_it_does_not_fork(tmp_path, small_parts, monkeypatch):
+    monkeypatch.setattr(prep.sys, "platform", "win32")
+    folder, statuses = prep.prepare(tmp_path / "cache", progress=False)
+    assert all(s.files and s.pid == os.getpid() for s in statuses)
+    assert "its 0 worker(s)" in prep.describe(statuses, folder)[-1]
+    assert prep.summed_peak_mb(statuses) == pytest.approx(prep._peak_mb())       # this process, counted once
+
+
 def test_check_of_an_empty_cache_lists_what_is_missing_and_creates_nothing(tmp_path, small_parts, capsys):
     folder = tmp_path / "not-yet"
     assert cli.main(["prepare", "--check", "--cache", str(folder)]) == 1

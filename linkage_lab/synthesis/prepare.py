@@ -4,11 +4,11 @@
 test sets, the three atlases (with their search arrays) and the networks the notebooks train,
 each written atomically into the cache (see :mod:`linkage_lab.cache`), so that a class's first
 synthesis of each kind reads memory-mapped files instead of building them. The parts are built
-in as many worker processes as there are cores (two at most, forked), in the order of
-:data:`PARTS`, each once the parts it needs are built: the networks' training (one core) starts
-beside the partial atlas (the longest), and the other atlases (all cores) keep both busy to the
-end. A hub prepares the cache once in its image and makes it read-only; students put it first
-on their search path,
+in as many worker processes as there are cores (two at most, forked; on systems other than
+Linux, in one thread), in the order of :data:`PARTS`, each once the parts it needs are built:
+the networks' training (one core) starts beside the partial atlas (the longest), and the other
+atlases (all cores) keep both busy to the end. A hub prepares the cache once in its image and
+makes it read-only; students put it first on their search path,
 ``LINKAGE_LAB_CACHE=/srv/linkage_lab:~/.cache/linkage_lab``.
 """
 
@@ -17,9 +17,10 @@ from __future__ import annotations
 import multiprocessing
 import os
 import resource
+import sys
 import time
 import warnings
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, ThreadPoolExecutor, wait
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -126,7 +127,8 @@ def summed_peak_mb(statuses):
     """
     workers = {}
     for status in statuses:
-        workers[status.pid] = max(workers.get(status.pid, 0.0), status.peak_mb)
+        if status.pid != os.getpid():      # a worker process (a thread's peak is this process's)
+            workers[status.pid] = max(workers.get(status.pid, 0.0), status.peak_mb)
     return _peak_mb() + sum(workers.values())
 
 
@@ -174,11 +176,21 @@ def _next_part(waiting, done):
     return next((i for i in waiting if all(name in done for name in PARTS[i].needs)), None)
 
 
+def _workers():
+    """The pool ``prepare`` builds in: on Linux, one forked process per core (two at most; a forked
+    worker sees this process's PARTS, as a test sets them); elsewhere, where forking is not safe or
+    not there, one thread of this process."""
+    if sys.platform.startswith("linux"):
+        workers = max(1, min(2, _available_cores(), len(PARTS)))
+        return ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork")), workers
+    return ThreadPoolExecutor(1), 1
+
+
 def prepare(cache=None, progress=True):
     """Build every part of :data:`PARTS` that the cache lacks (about a minute on two cores).
 
-    The parts are built in worker processes (one per core, two at most), in the order of
-    :data:`PARTS`, each once the parts it ``needs`` are built.
+    The parts are built in worker processes (one per core, two at most; on systems other than
+    Linux, in one thread), in the order of :data:`PARTS`, each once the parts it ``needs`` are built.
 
     Parameters
     ----------
@@ -205,10 +217,9 @@ def prepare(cache=None, progress=True):
     with _cache_at(cache):
         folder = writable_cache_dir()
         statuses, waiting, running = {}, list(range(len(PARTS))), {}
-        workers = max(1, min(2, _available_cores(), len(PARTS)))
         total = sum(part.seconds for part in PARTS)
-        with tqdm(total=total, disable=not progress, unit="s", bar_format="{desc} {bar} [{elapsed}]") as bar, \
-                ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("fork")) as pool:
+        pool, workers = _workers()
+        with tqdm(total=total, disable=not progress, unit="s", bar_format="{desc} {bar} [{elapsed}]") as bar, pool:
             while waiting or running:
                 built = {PARTS[i].name for i in statuses}
                 while len(running) < workers and (index := _next_part(waiting, built)) is not None:
@@ -267,7 +278,7 @@ def describe(statuses, folder=None):
     list of str
     """
     lines = [] if folder is None else [f"prepared {Path(folder)}"]
-    workers = {status.pid for status in statuses if status.pid}
+    workers = {status.pid for status in statuses if status.pid} - {os.getpid()}
     for status in statuses:
         if status.missing:
             lines.append(f"missing  {status.part.name}: no {status.missing} (used by {status.part.used_by})")
@@ -277,7 +288,7 @@ def describe(statuses, folder=None):
             lines.append(f"ok       {status.part.name}: {len(status.files)} file(s), {size:.0f} MB in "
                          f"{', '.join(places)} ({status.seconds:.1f} s"
                          + (f", {status.cpu_seconds:.1f} CPU s)" if status.pid else ")"))
-    if workers:
+    if any(status.pid for status in statuses):
         lines.append(f"peak memory {summed_peak_mb(statuses):.0f} MB (this process and its {len(workers)} "
                      "worker(s), each one's peak, summed)")
     return lines
