@@ -57,8 +57,15 @@ class Part:
 
 
 def _networks():
-    """The networks that notebooks 12 and 18 train: 500, 1,000 and 2,000 linkages; (64, 64) on 5,000."""
-    return [paper_network(n) for n in (500, 1000, 2000)] + [paper_network(5000, hidden_layer_sizes=(64, 64))]
+    """The networks that notebooks 12 and 18 train: 500, 1,000 and 2,000 linkages; (64, 64) on 5,000.
+
+    Trained with one BLAS thread: their matrices are small, so more threads only wait on each
+    other (and on the atlas built beside them); the weights are the same to the bit.
+    """
+    from threadpoolctl import threadpool_limits  # scikit-learn's own dependency
+
+    with threadpool_limits(1):
+        return [paper_network(n) for n in (500, 1000, 2000)] + [paper_network(5000, hidden_layer_sizes=(64, 64))]
 
 
 #: What ``prepare`` builds, in the order it starts them (``__wrapped__``: past the per-process
