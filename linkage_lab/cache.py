@@ -2,18 +2,15 @@
 
 One mechanism for all of them, so that a notebook never depends on another having run:
 
-* :func:`cache_dirs` is where files are looked for: ``$LINKAGE_LAB_CACHE``, which may be a search
-  path (``SHARED:PERSONAL``, :data:`os.pathsep`-separated), or ``~/.cache/linkage_lab``. A read
-  takes the first location that holds a good file; a location that is not writable (a class's
-  prepared cache) is only ever read;
+* :func:`cache_dirs` is where files are looked for: ``$LINKAGE_LAB_CACHE``, a search path
+  (``SHARED:PERSONAL``, :data:`os.pathsep`-separated), or ``~/.cache/linkage_lab``. A read takes
+  the first location that holds a good file; one not writable (a class's prepared cache) is only read;
 * :func:`cache_dir` is where new files go: the first writable location (or a private temporary
   directory, with one warning, if none can be used);
-* :func:`cache_file` names a file by a hash of the settings that define its contents and the
-  package version (a new version never reads an old file);
+* :func:`cache_file` names a file by a hash of its settings and the package version;
 * :func:`write_atomic` writes it under a temporary name and renames it into place (readable by
   all whom the umask allows, so that a prepared cache can be shared);
-* :func:`load` reads it back, or removes it with a warning, so that it is rebuilt, when it is
-  corrupt or does not hold what was asked for;
+* :func:`load` reads it back, or removes it with a warning (to be rebuilt) if corrupt or not as asked;
 * :func:`cached` does all of that for one file: the first good one on the search path, or
   built (with one warning naming the shared location that lacks it) into :func:`cache_dir`;
 * :func:`cached_arrays` does it for named arrays (every atlas and data set): stored
@@ -194,10 +191,8 @@ def _read_only(path):
 
 
 def _unusable(path, create=True):
-    """Why files cannot be written in the directory ``path`` (creating it), or None if they can.
-
-    With ``create=False`` a missing ``path`` is not created: it is usable if its nearest existing
-    parent is a directory this process may write to."""
+    """Why files cannot be written in the directory ``path`` (creating it; if not ``create``, a
+    missing one is usable if its nearest existing parent may be written), or None if they can."""
     if _read_only(path):
         return "read-only: no one may write there"
     if not create and not os.path.lexists(path):
@@ -464,9 +459,9 @@ def cached(prefix, settings, build, read, write, mismatch=None, *, stacklevel=4)
 
 
 def _read_locations(may_fall_back):
-    """The locations to read from: :func:`cache_dirs`, then the temporary fallback if in use."""
+    """The locations to read from: :func:`cache_dirs`, then the temporary fallback if in use
+    (found without creating anything: a personal location stays absent until a file is written)."""
     locations = cache_dirs()
-    # nothing is created to find out (a personal location stays absent until a file is written)
     if may_fall_back and all(_unusable(loc, create=False) is not None for loc in locations):
         with contextlib.suppress(OSError):      # cache_dir() says so, and warns, when it writes
             locations.append(_temporary_cache_dir())
