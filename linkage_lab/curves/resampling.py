@@ -51,8 +51,9 @@ def _brackets(s, t):
 def _interp(t, s, f, idx):
     """``np.interp(t, s, f)`` row by row given each target's side ``idx`` (:func:`_brackets`),
     with the same arithmetic, so the same numbers to the last bit."""
-    rows = np.arange(len(s))[:, None]
-    s0, s1, f0, f1 = s[rows, idx], s[rows, idx + 1], f[rows, idx], f[rows, idx + 1]
+    flat = idx + (np.arange(len(s)) * s.shape[1])[:, None]     # the flattened arrays' indices: take is faster
+    s_flat, f_flat = s.ravel(), f.ravel()                        # than fancy indexing by (row, column)
+    s0, s1, f0, f1 = s_flat.take(flat), s_flat.take(flat + 1), f_flat.take(flat), f_flat.take(flat + 1)
     with np.errstate(invalid="ignore", divide="ignore"):
         value = (f1 - f0) / (s1 - s0) * (t - s0) + f0
     value = np.where(t == s0, f0, value)
