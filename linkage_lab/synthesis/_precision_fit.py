@@ -99,14 +99,16 @@ class Problem:
         """
         pc = p - p.mean(axis=-1, keepdims=True) if self.pivot is None else p
         D = np.sum(np.abs(pc) ** 2, axis=-1)
-        G = np.sum(np.conj(pc) * self.target, axis=-1) / D
+        with np.errstate(divide="ignore", invalid="ignore"):   # D = 0: all points one, a NaN row, never kept
+            G = np.sum(np.conj(pc) * self.target, axis=-1) / D
         e = self.direction
         F = G if e is None else e * np.real(np.conj(e) * G)
         if dp is None:
             return F, pc, G
         dpc = dp - dp.mean(axis=1, keepdims=True) if self.pivot is None else dp
         dD = 2 * np.real(np.conj(pc)[:, :, None] * dpc).sum(axis=1)
-        dG = ((np.conj(dpc) * self.target[None, :, None]).sum(axis=1) - G[:, None] * dD) / D[:, None]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            dG = ((np.conj(dpc) * self.target[None, :, None]).sum(axis=1) - G[:, None] * dD) / D[:, None]
         dF = dG if e is None else e * np.real(np.conj(e) * dG)
         return F, pc, G, dG, dF, dpc
 
