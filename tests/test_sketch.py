@@ -504,6 +504,8 @@ out["big"] = [PROJECTOR_CLASS in big.ui._dom_classes, [type(w).__name__ for w in
 ex = explore(backend="ipympl")
 ex.probe.width, ex.probe.height = 780, 300
 out["explorer"] = [[round(v) for v in ex.figure.bbox.size], round(ex.figure.dpi, 3), list(ex.figure.get_size_inches())]
+canvas = ex.figure.canvas
+out["explorer_bare"] = [canvas.toolbar_visible, canvas.footer_visible, canvas.resizable, canvas.header_visible]
 print(json.dumps(out))
 """
 
@@ -521,6 +523,8 @@ def test_the_ipympl_canvases_follow_the_notebooks_width_and_the_mouse_still_land
     (width, height), dpi, inches = out["explorer"]
     assert (width, height, dpi) == (780, 358, 78.0)
     np.testing.assert_allclose(inches, [10.0, 4.6], atol=0.02)      # to a pixel of rounding
+    # no ipympl toolbar over the readouts at its left edge, no footer, no drag handle (it follows the width)
+    assert out["explorer_bare"] == [False, False, False, False]
 
 
 def test_projector_mode_enlarges_the_widgets_text_with_one_style():

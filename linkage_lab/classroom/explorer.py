@@ -180,7 +180,7 @@ class Explorer:
         self.status = widgets.HTML(value="", layout=widgets.Layout(flex="1 1 240px"))
         if figsize is None:
             figsize = PROJECTOR_FIGSIZE if projector else FIGSIZE
-        self.view = ExplorerFigure(new_figure(self.backend, figsize, dpi),
+        self.view = ExplorerFigure(new_figure(self.backend, figsize, dpi, bare=True),  # no toolbar over the readouts
                                    fontsize=PROJECTOR_FONT_SIZE if projector else FONT_SIZE)
         # the picture follows the notebook's width (its PNG is sharp up to about 1.3 times its size)
         self.image = widgets.Image(format="png", layout=widgets.Layout(width="100%", height="auto",
