@@ -67,6 +67,9 @@ def test_constraints_no_fit_meets_warn_naming_the_one_that_binds(strokes, option
         result = synthesize(points, mode="partial", **options)
     assert result.rms_error_relative <= 0.01     # the best found
     assert record[0].filename == __file__
+    # and the result says so too (Synthesis.warnings, to_dict): once, as warned
+    assert [w for w in result.warnings if "satisfies" in w] == [str(record[0].message)]
+    assert result.to_dict()["warnings"] == list(result.warnings)
 
 
 def test_constraint_violations_names_each_broken_constraint():

@@ -288,3 +288,12 @@ def test_every_result_reports_the_crank_angle_at_each_point(mode):
     assert result.crank_angles.shape == (len(points),)
     assert np.all((result.crank_angles >= 0) & (result.crank_angles < 2 * np.pi))
     assert synthesised_error_at_angles(result) <= result.rms_error * (1 + 1e-3) + 1e-9
+
+
+def test_synthesize_keeps_the_binding_constraint_warning_in_the_result():
+    points, _, _ = coupler_targets(3, seed=2)
+    with pytest.warns(UserWarning, match=r"satisfies max_size=0.01") as record:
+        result = ll.synthesize(points, max_size=0.01)
+    assert record[0].filename == __file__                     # warned at the caller's line
+    assert any("satisfies max_size=0.01" in w for w in result.warnings)
+    assert result.to_dict()["warnings"] == list(result.warnings)

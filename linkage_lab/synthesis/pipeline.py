@@ -193,11 +193,24 @@ def synthesize(points, *, method="atlas", seed=0, n_starts=12, max_starts=96, n_
         timings["starts"] = time.perf_counter() - tick
         fit = target.kind in ("crossing", "open") or (
             target.kind == "simple" and ((method == "atlas") if fit_points is None else bool(fit_points)))
-        found = search(source, target, rounds, tol=source.tol if target.precision else tol, widen_above=widen_above,
-                       fit_points=fit, timings=timings, bar=bar)
+        with warnings.catch_warnings(record=True) as caught:      # the search's warnings go in the result too
+            warnings.simplefilter("always", UserWarning)     # the others as the caller's filters say
+            found = search(source, target, rounds, tol=source.tol if target.precision else tol,
+                           widen_above=widen_above, fit_points=fit, timings=timings, bar=bar)
+        notes = _passed_on(caught)
         bar.stage("measuring the result")
         return finish_synthesis(method, target, found.best.placed, start=found.best.start, proposal=source.proposal,
-                                angles=found.best.angles, timings=timings, clock=clock, n_starts=found.n_starts)
+                                angles=found.best.angles, timings=timings, clock=clock, n_starts=found.n_starts,
+                                notes=notes)
+
+
+def _passed_on(caught):
+    """Warnings recorded during the search, warned again at the line that called
+    :func:`synthesize` (under the caller's filters), and their messages: the ``UserWarning``
+    ones, for ``Synthesis.warnings``."""
+    for record in caught:
+        warnings.warn(record.message, record.category, stacklevel=3)
+    return tuple(str(record.message) for record in caught if issubclass(record.category, UserWarning))
 
 
 def synthesize_all(points, *, mode="closed", timing=None, crank_pivot=None, ground_angle=None, exact=False,
@@ -309,7 +322,7 @@ def _looks_open(points):
 
 
 def finish_synthesis(method, target, placed_n, *, clock, start=None, proposal=None, angles=None, timings=None,
-                     n_starts=1):
+                     n_starts=1, notes=()):
     """Move a linkage found in the target's normal frame back to the user's, measure it.
 
     Parameters
@@ -333,6 +346,9 @@ def finish_synthesis(method, target, placed_n, *, clock, start=None, proposal=No
         Seconds per stage; ``"total"`` is added.
     n_starts : int, default 1
         Starts tried.
+    notes : tuple of str, default ()
+        Warnings already given about this result (a constraint that binds, say), first in
+        ``Synthesis.warnings``.
 
     Returns
     -------
@@ -386,5 +402,5 @@ def finish_synthesis(method, target, placed_n, *, clock, start=None, proposal=No
                      fourbar=placed.to_fourbar(), placed=placed, descriptor_error=descriptor_error,
                      shape_distance=distance, rms_error=rms, rms_error_relative=rms / target.radius,
                      timings=timings, n_starts=n_starts, mode="closed" if target.closed else "partial",
-                     crank_interval=interval, warnings=warn_if_far(target, rms / target.radius),
+                     crank_interval=interval, warnings=notes + warn_if_far(target, rms / target.radius),
                      crank_angles=crank_angles)

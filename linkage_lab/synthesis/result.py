@@ -52,8 +52,9 @@ class Synthesis:
         point; the coupler point passes the points in order while the crank turns from the
         first angle to the second (the way the sign of their difference says). None if closed.
     warnings : tuple of str
-        What was warned about the result: a result far from the target, how far, and why that
-        may be (see :mod:`.diagnosis`); empty for a good one.
+        What was warned about the result: a constraint (``max_size``, ``bounds``) that no fit
+        found meets, no exact fit through precision points, a result far from the target, how
+        far, and why that may be (see :mod:`.diagnosis`); empty for a good one.
     crank_angles : ndarray of shape (N,) or None
         The crank angle at each given point, radians in [0, 2 pi), measured counterclockwise
         from the ground line O2 -> O4: the prescribed or fitted angle of precision points and
