@@ -41,7 +41,7 @@ import numpy as np
 from ._version import __version__
 from .errors import LinkageError, LinkageLabError
 
-__all__ = ["cache_dirs", "cache_dir", "writable_cache_dir", "cache_file", "write_atomic", "load", "read_arrays",
+__all__ = ["cache_dirs", "cache_dir", "writable_cache_dir", "cache_file", "write_atomic", "load", "write_arrays", "read_arrays",
            "cached", "cached_arrays", "shape_problem", "watch", "NotCached"]
 
 #: Cache directories found unusable in this process, so that each is warned about once.
@@ -300,6 +300,42 @@ def _umask():
     return mask
 
 
+#: Where each array's data starts in a file of :func:`write_arrays`: a multiple of this many bytes,
+#: so that a memory-mapped array is aligned (numpy hands unaligned arrays to slow loops, not BLAS).
+ALIGNMENT = 64
+#: The zip extra field that pads a member's local header to :data:`ALIGNMENT` (an unregistered id).
+_PADDING_ID = 0x6C6C
+
+
+def write_arrays(fh, arrays):
+    """Write named arrays as an uncompressed ``.npz`` whose array data are aligned in the file.
+
+    :func:`numpy.savez` writes members wherever they fall, so a memory-mapped array may start
+    at an odd byte; here each member's local header is padded (a zip extra field) so that its
+    data start at a multiple of :data:`ALIGNMENT` bytes. ``numpy.load`` reads the file as usual.
+
+    Parameters
+    ----------
+    fh : file object
+        Opened for writing bytes, seekable, at its start.
+    arrays : dict of str to array_like
+        No object arrays.
+    """
+    with zipfile.ZipFile(fh, "w", zipfile.ZIP_STORED) as archive:
+        for name, array in arrays.items():
+            array = np.asanyarray(array)
+            info = zipfile.ZipInfo(f"{name}.npy", date_time=(1980, 1, 1, 0, 0, 0))
+            large = array.nbytes > zipfile.ZIP64_LIMIT // 2       # zipfile's own test, with room for the header
+            # the member's data follow a 30-byte header, its name, the padding field (4 + pad
+            # bytes) and for a large member the 20-byte zip64 field; the .npy header is itself a
+            # multiple of 64 bytes long
+            header = fh.tell() + 30 + len(info.filename.encode()) + 4 + (20 if large else 0)
+            pad = -header % ALIGNMENT
+            info.extra = _PADDING_ID.to_bytes(2, "little") + pad.to_bytes(2, "little") + bytes(pad)
+            with archive.open(info, "w", force_zip64=large) as member:
+                np.lib.format.write_array(member, array, allow_pickle=False)
+
+
 def read_arrays(path, *, mmap=False):
     """All arrays of an ``.npz`` file, as a dict (no pickles).
 
@@ -527,13 +563,16 @@ def cached_arrays(prefix, settings, build, names, check=None, *, stacklevel=4):
         problem = None if check is None else check(data, wanted)
         if problem:
             return problem
+        unaligned = [name for name in names if not data[name].flags.aligned]
+        if unaligned:
+            return f"{', '.join(unaligned)} not aligned in the file (an older layout, slow to read)"
         for name in names:
             if data[name].dtype.kind in "fc" and not np.isfinite(data[name]).all():
                 return f"{name} holds NaN or infinite values"
         return None
 
     def write(fh, arrays, key):
-        np.savez(fh, key=np.array(key), **{name: arrays[name] for name in names})
+        write_arrays(fh, {"key": np.array(key), **{name: arrays[name] for name in names}})
 
     arrays = cached(prefix, settings, build, lambda p: read_arrays(p, mmap=True), write, mismatch,
                     stacklevel=stacklevel + 1)

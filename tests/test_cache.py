@@ -203,6 +203,44 @@ def test_cached_arrays_checks_what_the_settings_imply(directory):
     assert len(caught) == 1 and path.name in str(caught[0].message) and rebuilt["x"].shape == (4, 2)
 
 
+@pytest.mark.parametrize("names", [("a",), ("key", "features", "norms"), ("x" * 37, "yy", "z" * 200)])
+def test_write_arrays_aligns_every_array_in_the_file(directory, names):
+    path = directory / "arrays.npz"
+    rng = np.random.default_rng(len(names))
+    arrays = {name: rng.normal(size=(7 + 3 * i, 3)).astype(dtype)
+              for i, (name, dtype) in enumerate(zip(names, ["float64", "float32", "complex128"]))}
+    with open(path, "wb") as fh:
+        cache.write_arrays(fh, arrays)
+    mapped = cache.read_arrays(path, mmap=True)
+    with np.load(path) as data:                        # an ordinary .npz to numpy
+        assert sorted(data.files) == sorted(names)
+        for name in names:
+            np.testing.assert_array_equal(data[name], arrays[name])
+            np.testing.assert_array_equal(mapped[name], arrays[name])
+            assert mapped[name].ctypes.data % cache.ALIGNMENT == 0 and mapped[name].flags.aligned
+
+
+def test_cached_arrays_rebuilds_a_file_whose_arrays_are_not_aligned(directory):
+    def build():
+        return {"x": np.arange(40.0).reshape(20, 2)}
+
+    cache.cached_arrays("thing", {"n": 4}, build, ("x",))
+    (path,) = directory.glob("thing-*.npz")
+    with np.load(path) as data:
+        key = data["key"]
+    for pad in range(8):                              # as numpy writes it, x lands where it falls: on an odd byte
+        with open(path, "wb") as fh:
+            np.savez(fh, key=key, pad=np.zeros(pad, np.uint8), x=build()["x"])
+        if not cache.read_arrays(path, mmap=True)["x"].flags.aligned:
+            break
+    assert not cache.read_arrays(path, mmap=True)["x"].flags.aligned
+    with pytest.warns(RuntimeWarning, match="x not aligned in the file") as caught:
+        rebuilt = cache.cached_arrays("thing", {"n": 4}, build, ("x",))
+    assert len(caught) == 1 and path.name in str(caught[0].message)
+    np.testing.assert_array_equal(rebuilt["x"], build()["x"])
+    assert cache.read_arrays(path, mmap=True)["x"].flags.aligned
+
+
 def test_a_directory_in_place_of_a_cache_file_is_one_clear_error(directory):
     path = directory / "thing.npz"
     path.mkdir()
