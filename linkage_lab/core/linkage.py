@@ -270,13 +270,15 @@ class FourBar(Linkage):
         LinkageError
             Unless ``params`` holds five real numbers (text such as ``"2.5"`` is refused too).
         """
-        refusal = LinkageError(f"params must be the five numbers (r1, r3, r4, r5, theta_c), got {params!r}")
+        def refusal():
+            return LinkageError(f"params must be the five numbers (r1, r3, r4, r5, theta_c), got {params!r}")
+
         try:
             values = np.asarray(params)
         except ValueError:  # numpy >= 1.24 refuses ragged nested lists
-            raise refusal from None
+            raise refusal() from None
         if values.dtype.kind not in "iuf":
-            raise refusal
+            raise refusal()
         params = values.astype(float).ravel()
         if params.shape != (5,):
             raise LinkageError(

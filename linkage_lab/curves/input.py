@@ -154,7 +154,10 @@ def _check_values(z, kind, min_points, finite, holds):
                              f"{'is' if min_points == 1 else 'are'} needed, got {z.size}")
         return
     if kind == "curve":
-        count = count_distinct_points(z)
+        keys = _distinct_keys(z)
+        if np.unique(keys[:4 * min_points]).size >= min_points:   # the first few points settle most curves
+            return
+        count = int(np.unique(keys).size)
         repeats = " (repeated points count once)" if count < z.size else ""
     else:
         count = int(np.count_nonzero(np.append(True, np.diff(z) != 0))) if z.size else 0
@@ -242,14 +245,20 @@ def count_distinct_points(z):
     >>> count_distinct_points(np.array([0, 1, 1 + 1e-14, 1j]) * 1e-300)
     3
     """
+    return int(np.unique(_distinct_keys(z)).size)
+
+
+def _distinct_keys(z):
+    """The points ``z`` rounded to 12 decimals of their extent, as :func:`count_distinct_points`
+    compares them (equal keys, one point)."""
     if z.size == 0:
-        return 0
+        return z
     centred = times_power_of_two(z, -rescaling_exponent(largest_coordinate(z)))  # a sum that cannot overflow
     centred = centred - centred.mean()
     extent = largest_coordinate(centred)
     if extent == 0:
-        return 1
-    return int(np.unique(np.round(centred / extent, 12)).size)
+        return np.zeros(1, dtype=complex)
+    return np.round(centred / extent, 12)
 
 
 #: Cell separators, looked for in this order in the first line that holds a point.
