@@ -241,6 +241,50 @@ def test_batched_least_squares_solves_linear_problems_with_own_numbers():
         assert 1 < fit.nfev[k] < 50
 
 
+def _rosenbrock_problems():
+    """Rosenbrock's valley from three starts (no own numbers): a slow crawl along the floor."""
+    def residuals(x, owner):
+        return np.column_stack([10 * (x[:, 1] - x[:, 0] ** 2), 1 - x[:, 0]])
+
+    def jacobian(x, owner, r):
+        J = np.zeros((len(x), 2, 2))
+        J[:, 0, 0], J[:, 0, 1], J[:, 1, 0] = -20 * x[:, 0], 10, -1
+        return J, np.zeros((len(x), 0)), np.zeros((len(x), 0))
+
+    return residuals, jacobian, np.array([[-1.2, 1.0], [-2.0, 3.0], [0.5, -1.0]])
+
+
+def test_batched_least_squares_without_a_stall_rule_is_unchanged_by_a_zero_fraction():
+    residuals, jacobian, x0 = _rosenbrock_problems()
+    plain = batched_least_squares(residuals, jacobian, x0, 2, max_nfev=200)
+    never = batched_least_squares(residuals, jacobian, x0, 2, max_nfev=200, stall=(5, 0.0))
+    np.testing.assert_array_equal(never.x, plain.x)
+    np.testing.assert_array_equal(never.nfev, plain.nfev)
+    np.testing.assert_allclose(plain.x, 1.0, atol=1e-6)        # the valley's end, (1, 1)
+
+
+@pytest.mark.parametrize("window", [1, 3, 7])
+def test_batched_least_squares_stops_a_fit_at_its_first_stalled_window(window):
+    residuals, jacobian, x0 = _rosenbrock_problems()
+    # a cost that must fall by all of itself in each window always stalls: at the first check
+    fit = batched_least_squares(residuals, jacobian, x0, 2, max_nfev=200, stall=(window, 1.0))
+    np.testing.assert_array_equal(fit.nfev, 1 + window)
+
+
+def test_batched_least_squares_stall_rule_leaves_fits_that_gain_enough():
+    residuals, jacobian, x0 = _rosenbrock_problems()
+    cost = lambda x: np.sum(residuals(x, None) ** 2, axis=1)  # noqa: E731
+    plain = batched_least_squares(residuals, jacobian, x0, 2, max_nfev=200)
+    # every 4 evaluations of these three fits lower the cost by more than half: no stall
+    halving = batched_least_squares(residuals, jacobian, x0, 2, max_nfev=200, stall=(4, 0.5))
+    np.testing.assert_array_equal(halving.x, plain.x)
+    # asking for 90%, the first start's first 4 evaluations fall short and it stops there
+    ruled = batched_least_squares(residuals, jacobian, x0, 2, max_nfev=200, stall=(4, 0.9))
+    np.testing.assert_array_equal(ruled.nfev, [5, *plain.nfev[1:]])
+    assert cost(ruled.x[:1])[0] > 0.1 * cost(x0[:1])[0]
+    np.testing.assert_array_equal(ruled.x[1:], plain.x[1:])
+
+
 @given(st.integers(0, 2**32 - 1), st.booleans())
 @settings(max_examples=20, deadline=None)
 def test_coupler_derivatives_agree_with_central_differences(seed, mirror):
@@ -397,3 +441,22 @@ def test_refine_points_refuses_bad_weights(placed_target, weights):
     placed, _, points = placed_target
     with pytest.raises(LinkageLabError, match="weights must be 50 positive"):
         refine_points(placed, points, weights=weights)
+
+
+def test_nearest_crank_angles_are_the_brute_force_nearest(placed_target):
+    placed, _, points = placed_target
+    noisy = points + 0.05 * np.exp(1j * np.arange(points.size))
+    grid = 2 * np.pi * np.arange(720) / 720
+    brute = grid[np.argmin(np.abs(noisy[:, None] - placed.coupler_curve(angles=grid)[None, :]), axis=1)]
+    np.testing.assert_array_equal(nearest_crank_angles(placed, noisy), brute)
+
+
+def test_nearest_crank_angles_of_a_point_that_is_not_finite_is_nan(placed_target):
+    placed, _, points = placed_target
+    found = nearest_crank_angles(placed, np.array([points[0], np.nan, complex(np.inf, 0), points[1]]))
+    assert np.isnan(found[1:3]).all() and np.isfinite(found[[0, 3]]).all()
+
+
+def test_nearest_crank_angles_of_an_unassemblable_linkage_is_refused():
+    with pytest.raises(UnassemblableError, match="cannot be assembled"):
+        nearest_crank_angles(FourBar.from_params([10, 1.5, 1.5, 1, 0.3]), [0j])

@@ -64,7 +64,7 @@ def forward_differences(residuals, step):
 
 
 def batched_least_squares(residuals, jacobian, x0, n_shared, max_nfev, lower=None, upper=None,
-                           ftol=1e-12, xtol=1e-12):
+                           ftol=1e-12, xtol=1e-12, stall=None):
     """Levenberg-Marquardt for K least-squares problems at once, vectorised over the problems.
 
     Each search vector is ``n_shared`` shared numbers and N = n - n_shared own numbers (N may
@@ -80,7 +80,9 @@ def batched_least_squares(residuals, jacobian, x0, n_shared, max_nfev, lower=Non
     search vector by less than ``ftol``/``xtol`` relative, or after ``max_nfev`` evaluations of
     its residuals (Jacobians not counted). The tolerances are tight (a fit from any start near
     a minimum ends at that minimum to about 1e-9, as a few more steps cost little next to the
-    budgets).
+    budgets). With ``stall``, a problem also stops when its cost fell by less than a fraction
+    over a number of evaluations: a fit crawling along a valley floor far from any exact fit
+    (where the tight tolerances would spend the whole budget for gains in the fifth digit).
 
     Parameters
     ----------
@@ -96,6 +98,12 @@ def batched_least_squares(residuals, jacobian, x0, n_shared, max_nfev, lower=Non
     max_nfev : int
     lower, upper : ndarray of shape (n,), optional
         Bounds (steps are clipped into them).
+    ftol, xtol : float, default 1e-12
+        Relative change of the cost (actual and predicted) and of the search vector below which
+        a problem stops.
+    stall : (int, float), optional
+        ``(window, fraction)``: a problem stops once its cost fell by less than ``fraction`` of
+        itself over the last ``window`` evaluations (checked every ``window`` evaluations).
 
     Returns
     -------
@@ -114,6 +122,8 @@ def batched_least_squares(residuals, jacobian, x0, n_shared, max_nfev, lower=Non
     own_x, own_y = np.zeros((K, N)), np.zeros((K, N))
     D_s, D_t = np.zeros((K, n_shared)), np.zeros((K, N))
     eye = np.eye(n_shared)
+    window, fraction = (max_nfev + 1, 0.0) if stall is None else stall
+    anchor_cost, anchor_nfev = cost.copy(), nfev.copy()      # the cost and count when last checked
     while active.any():
         update = np.flatnonzero(active & fresh)
         if update.size:
@@ -170,5 +180,8 @@ def batched_least_squares(residuals, jacobian, x0, n_shared, max_nfev, lower=Non
         mu[rejected] *= nu[rejected]
         nu[rejected] *= 2.0
         done = small_step | small_gain | (cost[k] == 0) | (mu[k] > 1e16) | (nfev[k] >= max_nfev)
+        due = nfev[k] - anchor_nfev[k] >= window
+        done |= due & (cost[k] > (1 - fraction) * anchor_cost[k])
+        anchor_cost[k[due]], anchor_nfev[k[due]] = cost[k[due]], nfev[k[due]]
         active[k[done]] = False
     return LeastSquaresFit(x, nfev)

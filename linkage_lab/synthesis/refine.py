@@ -26,7 +26,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import optimize
+from scipy import optimize, spatial
 
 from ..core.grashof import crank_rocker_margins, is_crank_rocker
 from ..core.joints import coupler_point_derivatives, coupler_points
@@ -307,7 +307,7 @@ def refine_points(placed, points, *, angles=None, max_nfev=100, penalty=100.0, w
                                weights=weights)[0]
 
 
-def refine_points_batch(starts, points, *, angles=None, max_nfev=100, penalty=100.0, weights=None):
+def refine_points_batch(starts, points, *, angles=None, max_nfev=100, penalty=100.0, weights=None, stall=None):
     """:func:`refine_points` of several starts at once, vectorised over the starts.
 
     Parameters
@@ -319,6 +319,9 @@ def refine_points_batch(starts, points, *, angles=None, max_nfev=100, penalty=10
         Start crank angles, one row per start; by default each start's nearest curve points.
     max_nfev, penalty, weights
         As for :func:`refine_points`, the same for every start.
+    stall : (int, float), optional
+        Stop a fit whose cost fell by less than this fraction over this many evaluations
+        (:func:`~linkage_lab.synthesis.least_squares.batched_least_squares`).
 
     Returns
     -------
@@ -349,7 +352,7 @@ def refine_points_batch(starts, points, *, angles=None, max_nfev=100, penalty=10
         J_shared = np.concatenate([shared.real.transpose(0, 2, 1), shared.imag.transpose(0, 2, 1), J_hinge], axis=1)
         return J_shared, own.real, own.imag
 
-    fit = batched_least_squares(residuals, jacobian, x0, 9, max_nfev)
+    fit = batched_least_squares(residuals, jacobian, x0, 9, max_nfev, stall=stall)
     results = []
     for i, (placed, x) in enumerate(zip(starts, fit.x)):
         candidate = PlacedFourBar(*_unpack(x), branch=placed.branch)
@@ -383,12 +386,22 @@ def nearest_crank_angles(placed, points, *, n_points=720):
     Returns
     -------
     ndarray of shape (N,)
-        Absolute crank angles in [0, 2 pi), one per point (flattened).
+        Absolute crank angles in [0, 2 pi), one per point (flattened); NaN for a point that is
+        not finite.
+
+    Raises
+    ------
+    UnassemblableError
+        If the linkage cannot be assembled at some of the ``n_points`` crank angles.
     """
     t = 2 * np.pi * np.arange(n_points) / n_points
     curve = placed.coupler_curve(angles=t)
     z = np.asarray(points, dtype=complex).ravel()
-    return t[np.argmin(np.abs(z[:, None] - curve[None, :]), axis=1)]
+    finite = np.isfinite(z)
+    tree = spatial.cKDTree(np.column_stack([curve.real, curve.imag]))
+    nearest = np.full(z.size, np.nan)
+    nearest[finite] = t[tree.query(np.column_stack([z[finite].real, z[finite].imag]))[1]]
+    return nearest
 
 
 def refine_points_and_angles(placed, points, angles, weights=None, ordered=False, max_nfev=100, penalty=100.0):

@@ -127,7 +127,7 @@ def in_order(angles):
     return bool(np.all(sign * steps >= -1e-9) and abs(angles[-1] - angles[0]) < 2 * np.pi)
 
 
-def point_fit(candidates, target, *, max_nfev=None, start_angles="nearest", tol=0.0):
+def point_fit(candidates, target, *, max_nfev=None, start_angles="nearest", tol=0.0, stall=None):
     """The one point fit: placed linkages fitted to the target's points, one free crank angle each.
 
     Parameters
@@ -145,6 +145,9 @@ def point_fit(candidates, target, *, max_nfev=None, start_angles="nearest", tol=
         maximum) and measured again, and one still out of order counts as infinitely far.
     tol : float, default 0.0
         Of an open path: stop after a fit within this.
+    stall : (int, float), optional
+        Of a closed curve: stop a fit whose cost fell by less than this fraction over this
+        many evaluations (:func:`refine.refine_points_batch`).
 
     Returns
     -------
@@ -170,7 +173,7 @@ def point_fit(candidates, target, *, max_nfev=None, start_angles="nearest", tol=
         fractions = arc_fractions(points, closed=True)
         angles = [ordered_angles(candidate.placed, points, fractions) for candidate in candidates]
     fits = refine_points_batch([candidate.placed for candidate in candidates], points, angles=angles,
-                               weights=weights, **nfev)
+                               weights=weights, stall=stall, **nfev)
     return [Candidate(point_error(fit.linkage, target), candidate.start, fit.linkage)
             for fit, candidate in zip(fits, candidates)]
 
@@ -239,7 +242,7 @@ def search(source, target, rounds, *, tol, widen_above, fit_points=True, timings
         tick = time.perf_counter()
         stage(f"round {number}: fitting")
         fits = point_fit(tried[:round_.n_fits], target, max_nfev=round_.max_nfev,
-                         start_angles=source.start_angles, tol=tol)
+                         start_angles=source.start_angles, tol=tol, stall=source.stall)
         fitted = sorted(fitted + fits, key=by_error)
         timings["fit"] += time.perf_counter() - tick
         if fitted[0].error <= (widen_above if round_.widen_above is None else round_.widen_above) \
@@ -252,7 +255,8 @@ def search(source, target, rounds, *, tol, widen_above, fit_points=True, timings
     tick = time.perf_counter()
     stage("polishing the best fits")
     count, max_nfev = source.polish
-    polished = sorted(point_fit(fitted[:count], target, max_nfev=max_nfev, start_angles=source.start_angles),
+    polished = sorted(point_fit(fitted[:count], target, max_nfev=max_nfev, start_angles=source.start_angles,
+                                stall=source.stall),
                       key=by_error)
     timings["fit"] += time.perf_counter() - tick
     return Found(min(fitted[0], polished[0], key=by_error), n_tried)

@@ -44,13 +44,15 @@ from .target import arc_fractions
 __all__ = ["Source", "DescriptorSource", "PaperSource", "CrossingSource", "PartialSource", "PrecisionSource",
            "network_proposal",
            "ROUND_REFINEMENT", "QUICK_STARTS", "SCREEN_NFEV", "WIDE_FITS", "MEASURED_PER_FIT", "POLISHED",
-           "POLISH_NFEV", "COMPACT_POOL", "COMPACT_SIZE", "COMPACT_SLACK", "CLOSE_FIT",
+           "POLISH_NFEV", "STALL", "COMPACT_POOL", "COMPACT_SIZE", "COMPACT_SLACK", "CLOSE_FIT",
            "SCREEN_ANGLES", "ROUGHNESS_DEGREE", "roughness"]
 
 #: Descriptor refinement of each round's starts (:func:`refine.refine_descriptors_batch`): the
-#: points of the trial curves and the residual evaluations. The many starts of the wide second
-#: round only need ranking, which coarser curves and fewer steps do as well.
-ROUND_REFINEMENT = ({"n_points": 180, "max_nfev": 20}, {"n_points": 90, "max_nfev": 10})
+#: points of the trial curves and the residual evaluations. The point fit that follows does the
+#: fine work, so ten evaluations suffice (twenty gave the same answers to 0.3% on the presets,
+#: at twice the time); the many starts of the wide second round only need ranking, which
+#: coarser curves do as well.
+ROUND_REFINEMENT = ({"n_points": 180, "max_nfev": 10}, {"n_points": 90, "max_nfev": 10})
 #: The nearest atlas starts refined and placed first, alone: for a target close to a coupler
 #: curve one of them is usually within ``tol`` already, and the search ends there.
 QUICK_STARTS = 3
@@ -64,6 +66,9 @@ MEASURED_PER_FIT = 3
 #: The best fitted linkages that get this many further point-fit evaluations at the end.
 POLISHED = 4
 POLISH_NFEV = 200
+#: A point fit of a simple closed curve stops when its cost fell by less than this fraction over
+#: this many evaluations (a crawl along a valley floor; exact fits never stall so).
+STALL = (20, 1e-4)
 #: Of an open path: the nearest sub-arcs of the partial atlas whose size is screened
 #: (:func:`.precision.linkage_size` over the sub-arc's own :data:`SCREEN_ANGLES` samples); those
 #: of size at most :data:`COMPACT_SIZE` are the compact starts.
@@ -114,11 +119,14 @@ class Source:
         Whether a ranked start within ``tol`` is the answer (the ranking is a point error).
     polish : (int, int) or None
         How many of the best fits get how many more evaluations at the end.
+    stall : (int, float) or None
+        The point fits' stall rule (:func:`.search.point_fit`), or None.
     proposal : ndarray of shape (5,) or None
         The network's proposal, once :meth:`rounds` ran.
     """
 
     n_rounds, description, start_angles, accept_placed, polish, proposal = 1, "the target", "nearest", True, None, None
+    stall = None
 
     def rounds(self, target):
         """The rounds of starts for a target, the most promising first.
@@ -180,7 +188,7 @@ class DescriptorSource(Source):
     seed : int, Generator or None
     """
 
-    n_rounds, description, polish = 2, "the simple closed curve", (POLISHED, POLISH_NFEV)
+    n_rounds, description, polish, stall = 2, "the simple closed curve", (POLISHED, POLISH_NFEV), STALL
 
     def __init__(self, atlas=None, network=None, *, n_starts=12, max_starts=96, n_fits=3, seed=0):
         self.atlas, self.network, self.proposal = atlas, network, None
