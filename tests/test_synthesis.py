@@ -575,3 +575,30 @@ def test_synthesize_with_the_default_atlas_and_network(targets):
     assert is_crank_rocker(result.placed)
     assert result.rms_error_relative < 1e-3
     assert result.n_starts >= 1
+
+
+# --- BLAS on one thread for the search ----------------------------------------------------------------
+
+def _blas_threads():
+    from threadpoolctl import threadpool_info
+
+    return [pool["num_threads"] for pool in threadpool_info() if pool["user_api"] == "blas"]
+
+
+def test_the_search_runs_blas_on_one_thread_and_restores_the_callers_setting(run, targets, monkeypatch):
+    from threadpoolctl import threadpool_limits
+
+    from linkage_lab.synthesis import pipeline
+
+    seen, search = [], pipeline.search
+
+    def watched(*args, **kwargs):
+        seen.append(_blas_threads())
+        return search(*args, **kwargs)
+
+    monkeypatch.setattr(pipeline, "search", watched)
+    with threadpool_limits(limits=2, user_api="blas"):
+        before = _blas_threads()
+        run(targets[0][0])
+        assert _blas_threads() == before
+    assert seen and seen[0] and all(threads == 1 for threads in seen[0])   # numpy's BLAS is seen, on one thread

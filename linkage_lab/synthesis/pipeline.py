@@ -30,6 +30,7 @@ import time
 import warnings
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from ..core.checks import check_angle, check_seed
 from ..core.linkage import FourBar
@@ -178,7 +179,7 @@ def synthesize(points, *, method="atlas", seed=0, n_starts=12, max_starts=96, n_
         points, method=method, seed=seed, n_starts=n_starts, max_starts=max_starts, n_fits=n_fits, tol=tol,
         widen_above=widen_above, fit_points=fit_points, atlas=atlas, network=network, mode=mode)
     precision = _precision_options(timing, crank_pivot, ground_angle, exact, max_size, bounds)
-    with stage_progress(progress) as bar:
+    with stage_progress(progress) as bar, _one_blas_thread():
         clock = time.perf_counter()
         if mode == "closed" and precision is None and _looks_open(points):
             warnings.warn('the gap from the last point back to the first is more than 5 times the median step and '
@@ -202,6 +203,14 @@ def synthesize(points, *, method="atlas", seed=0, n_starts=12, max_starts=96, n_
         return finish_synthesis(method, target, found.best.placed, start=found.best.start, proposal=source.proposal,
                                 angles=found.best.angles, timings=timings, clock=clock, n_starts=found.n_starts,
                                 notes=notes)
+
+
+def _one_blas_thread():
+    """BLAS on one thread for the search: its linear algebra is many small problems (9-column QR
+    factorisations, products of a few hundred rows), where a second thread costs more in hand-offs
+    than it gives (measured: the first synthesis of a closed curve 0.92 s against 1.09 s wall,
+    0.92 against 1.19 CPU s, on two cores); the caller's setting is restored after."""
+    return threadpool_limits(limits=1, user_api="blas")
 
 
 def _passed_on(caught):
@@ -255,7 +264,8 @@ def synthesize_all(points, *, mode="closed", timing=None, crank_pivot=None, grou
     options = _precision_options(timing, crank_pivot, ground_angle, exact, max_size, bounds, n_starts=n_starts)
     clock = time.perf_counter()
     target, source = _target_and_source(points, mode, "atlas", options, ({}, None, 0, 0, 0, seed), EXACT_TOL)
-    source.rank(target, [None])
+    with _one_blas_thread():
+        source.rank(target, [None])
     exact_ones = [s for s in source.solutions if s.exact]
     return [finish_synthesis("precision", target, s.placed, start=s.placed.to_fourbar(),
                              angles=s.crank_angles + s.placed.ground_angle, clock=clock)
