@@ -563,12 +563,12 @@ def cached_arrays(prefix, settings, build, names, check=None, *, stacklevel=4):
         problem = None if check is None else check(data, wanted)
         if problem:
             return problem
-        unaligned = [name for name in names if not data[name].flags.aligned]
-        if unaligned:
-            return f"{', '.join(unaligned)} not aligned in the file (an older layout, slow to read)"
         for name in names:
             if data[name].dtype.kind in "fc" and not np.isfinite(data[name]).all():
                 return f"{name} holds NaN or infinite values"
+        unaligned = [name for name in names if not data[name].flags.aligned]
+        if unaligned:
+            return f"{', '.join(unaligned)} not aligned in the file (an older layout, slow to read)"
         return None
 
     def write(fh, arrays, key):

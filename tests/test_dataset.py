@@ -432,7 +432,7 @@ def test_failed_write_leaves_neither_file_nor_temporary(cache, monkeypatch):
     def disk_full(*args, **kwargs):
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(np, "savez", disk_full)
+    monkeypatch.setattr(np.lib.format, "write_array", disk_full)
     with pytest.raises(OSError, match="No space"):
         dataset.build_dataset(60, seed=2)
     assert list(cache.iterdir()) == []
