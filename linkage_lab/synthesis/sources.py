@@ -48,11 +48,9 @@ __all__ = ["Source", "DescriptorSource", "PaperSource", "CrossingSource", "Parti
            "SCREEN_ANGLES", "ROUGHNESS_DEGREE", "roughness"]
 
 #: Descriptor refinement of each round's starts (:func:`refine.refine_descriptors_batch`): the
-#: points of the trial curves and the residual evaluations. The point fit that follows does the
-#: fine work, so ten evaluations suffice (twenty gave the same answers to 0.3% on the presets,
-#: at twice the time); the many starts of the wide second round only need ranking, which
-#: coarser curves do as well.
-ROUND_REFINEMENT = ({"n_points": 180, "max_nfev": 10}, {"n_points": 90, "max_nfev": 10})
+#: points of the trial curves and the residual evaluations. The many starts of the wide second
+#: round only need ranking, which coarser curves and fewer steps do as well.
+ROUND_REFINEMENT = ({"n_points": 180, "max_nfev": 20}, {"n_points": 90, "max_nfev": 10})
 #: The nearest atlas starts refined and placed first, alone: for a target close to a coupler
 #: curve one of them is usually within ``tol`` already, and the search ends there.
 QUICK_STARTS = 3
