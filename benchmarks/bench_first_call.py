@@ -26,10 +26,16 @@ Three kinds of target, as a class draws them:
    reads its own PSS while the others are still alive (they wait on files in a temporary folder),
    and the table gives the sum and its ratio to one kernel.
 
+With ``--baseline DIR`` (another linkage_lab, for example an export of main: ``git archive main
+linkage_lab | tar -x -C DIR``), each warm first call is also timed with the linkage_lab in DIR,
+process by process in alternation with this one (``PYTHONPATH=DIR``; its own empty personal
+cache), so that both are timed under the same load: the table gets its median and the ratio.
+
 Targets (issue 18): prepare at most 60 s and 1 GB peak; each first call at most 1 s warm; one
 kernel at most 450 MB; four kernels at most 2.5 times one.
 
-Run: ``python benchmarks/bench_first_call.py [--repeats 3] [--cold]`` from the repository's root.
+Run: ``python benchmarks/bench_first_call.py [--repeats 3] [--cold] [--baseline DIR]`` from the
+repository's root.
 """
 
 from __future__ import annotations
@@ -66,7 +72,7 @@ def wait_for(path):
 
 start = time.perf_counter()
 import linkage_lab as ll
-out = {"import_s": time.perf_counter() - start, "seconds": {}}
+out = {"import_s": time.perf_counter() - start, "seconds": {}, "package": os.path.dirname(ll.__file__)}
 for kind, source, kwargs in job["kinds"]:
     if source.endswith(".csv"):
         target = np.loadtxt(os.path.join(job["data"], source), delimiter=",")
@@ -93,11 +99,14 @@ def job(kinds, barrier=None):
                        "barrier": barrier})
 
 
-def environment(cache):
-    """This environment, with ``LINKAGE_LAB_CACHE`` set to ``cache`` (None: as it is)."""
+def environment(cache, package=None):
+    """This environment, with ``LINKAGE_LAB_CACHE`` set to ``cache`` (None: as it is) and, if
+    ``package`` names a folder, its linkage_lab first on the path."""
     env = dict(os.environ)
     if cache is not None:
         env["LINKAGE_LAB_CACHE"] = str(cache)
+    if package is not None:
+        env["PYTHONPATH"] = os.pathsep.join([str(package), *filter(None, [env.get("PYTHONPATH")])])
     return env
 
 
@@ -123,27 +132,34 @@ def listing(folder):
     return sorted((p.name, p.stat().st_size, p.stat().st_mtime_ns) for p in Path(folder).iterdir())
 
 
-def run(kinds, cache=None):
-    """One fresh process that runs ``kinds`` in turn; its report (a dict)."""
+def run(kinds, cache=None, package=None):
+    """One fresh process that runs ``kinds`` in turn (with the linkage_lab in ``package``, if
+    given); its report (a dict)."""
     done = subprocess.run([sys.executable, "-c", CHILD, job(kinds)], capture_output=True, text=True,
-                          env=environment(cache), check=False)
+                          env=environment(cache, package), check=False)
     if done.returncode:
         raise SystemExit(f"the child failed:\n{done.stderr}")
-    return json.loads(done.stdout.strip().splitlines()[-1])
+    report = json.loads(done.stdout.strip().splitlines()[-1])
+    if package is not None and Path(report["package"]).resolve() != (Path(package) / "linkage_lab").resolve():
+        raise SystemExit(f"the baseline child imported {report['package']}, not the linkage_lab in {package}")
+    return report
 
 
-def first_calls(kind, repeats, cache=None):
-    """``repeats`` fresh processes, each timing its first synthesis of ``kind``; their reports.
+def first_calls(kind, repeats, cache=None, baseline=None):
+    """``repeats`` fresh processes, each timing its first synthesis of ``kind``; their reports,
+    and as many of the linkage_lab in ``baseline`` (a folder and its cache), one after each.
 
     ``cache`` None: each process gets a new empty cache (cold)."""
-    reports = []
+    reports, before = [], []
     for _ in range(repeats):
         if cache is None:
             with tempfile.TemporaryDirectory(prefix="linkage-lab-cold-") as empty:
                 reports.append(run([kind], cache=empty))
         else:
             reports.append(run([kind], cache=cache))
-    return reports
+        if baseline is not None:
+            before.append(run([kind], cache=baseline[1], package=baseline[0]))
+    return (reports, before) if baseline is not None else reports
 
 
 def four_kernels(cache, n=4):
@@ -177,41 +193,59 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--repeats", type=int, default=3, help="fresh processes per kind and cache (median)")
     parser.add_argument("--cold", action="store_true", help="also time each kind from an empty cache (minutes)")
+    parser.add_argument("--baseline", help="a folder holding another linkage_lab, timed alternately with this one")
     args = parser.parse_args()
     print(f"load average at start: {' '.join(f'{x:.2f}' for x in os.getloadavg())}; {os.cpu_count()} CPUs\n")
     with tempfile.TemporaryDirectory(prefix="linkage-lab-prepared-") as prepared, \
-            tempfile.TemporaryDirectory(prefix="linkage-lab-personal-") as personal:
+            tempfile.TemporaryDirectory(prefix="linkage-lab-personal-") as personal, \
+            tempfile.TemporaryDirectory(prefix="linkage-lab-baseline-personal-") as baseline_personal:
         wall, cpu, peak = prepare(prepared)
         for path in [*Path(prepared).iterdir(), Path(prepared)]:
             path.chmod(path.stat().st_mode & ~0o222)
         before = listing(prepared)
         cache = os.pathsep.join([prepared, personal])
+        baseline = None if args.baseline is None else (args.baseline, os.pathsep.join([prepared, baseline_personal]))
         try:
-            tables(args, cache, wall, cpu, peak)
+            tables(args, cache, wall, cpu, peak, baseline)
         finally:
             for path in [Path(prepared), *Path(prepared).iterdir()]:
                 path.chmod(path.stat().st_mode | 0o200)
         untouched = listing(prepared) == before and not listing(personal)
         print(f"\nthe prepared cache and the personal one were {'left as they were' if untouched else 'CHANGED'}")
+        if baseline is not None and listing(baseline_personal):
+            written = ", ".join(name for name, _, _ in listing(baseline_personal))
+            print(f"the baseline wrote into its personal cache: {written}")
     print(f"load average at end: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
 
 
-def tables(args, cache, prepare_wall, prepare_cpu, prepare_peak):
-    """Time the first calls, warm (``cache``) and cold, and measure the kernels' memory; print the tables."""
+def tables(args, cache, prepare_wall, prepare_cpu, prepare_peak, baseline=None):
+    """Time the first calls, warm (``cache``; with ``baseline``, also that linkage_lab, alternately)
+    and cold, and measure the kernels' memory; print the tables."""
     print("| `python -m linkage_lab prepare` into an empty folder | wall s | CPU s (user + system) | "
           "peak RSS MB (processes summed) |\n"
           f"|---|---:|---:|---:|\n| all parts | {prepare_wall:.1f} | {prepare_cpu:.1f} | {prepare_peak:.0f} |\n")
-    warm = {kind: first_calls(kind, args.repeats, cache) for kind in KINDS}
+    warm = {kind: first_calls(kind, args.repeats, cache, baseline) for kind in KINDS}
+    before = None
+    if baseline is not None:
+        before = {kind: warm[kind][1] for kind in KINDS}
+        warm = {kind: warm[kind][0] for kind in KINDS}
     cold = {kind: first_calls(kind, args.repeats) for kind in KINDS} if args.cold else None
 
     header = "| first `synthesize` in a fresh process | warm: median s (each run) | warm peak RSS MB"
     rule = "|---|---:|---:"
+    if before:
+        header += " | baseline, warm: median s (each run) | ratio"
+        rule += "|---:|---:"
     if cold:
         header += " | cold: median s (each run) | cold peak RSS MB"
         rule += "|---:|---:"
     print(header + " | `import linkage_lab` s |\n" + rule + "|---:|")
     for kind, (label, _, _) in KINDS.items():
         row = f"| {label} | {seconds_cell(warm[kind], kind)} | {max(r['peak_rss_mb'] for r in warm[kind]):.0f}"
+        if before:
+            ratio = np.median([r["seconds"][kind] for r in warm[kind]]) / np.median(
+                [r["seconds"][kind] for r in before[kind]])
+            row += f" | {seconds_cell(before[kind], kind)} | {ratio:.2f}"
         if cold:
             row += f" | {seconds_cell(cold[kind], kind)} | {max(r['peak_rss_mb'] for r in cold[kind]):.0f}"
         print(row + f" | {np.median([r['import_s'] for r in warm[kind]]):.2f} |")

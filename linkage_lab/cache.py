@@ -41,8 +41,8 @@ import numpy as np
 from ._version import __version__
 from .errors import LinkageError, LinkageLabError
 
-__all__ = ["cache_dirs", "cache_dir", "writable_cache_dir", "cache_file", "write_atomic", "load", "write_arrays", "read_arrays",
-           "cached", "cached_arrays", "shape_problem", "watch", "NotCached"]
+__all__ = ["cache_dirs", "cache_dir", "writable_cache_dir", "cache_file", "write_atomic", "load", "write_arrays",
+           "read_arrays", "cached", "cached_arrays", "shape_problem", "watch", "NotCached"]
 
 #: Cache directories found unusable in this process, so that each is warned about once.
 _WARNED_UNUSABLE = set()
