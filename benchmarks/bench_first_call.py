@@ -30,6 +30,8 @@ With ``--baseline DIR`` (another linkage_lab, for example an export of main: ``g
 linkage_lab | tar -x -C DIR``), each warm first call is also timed with the linkage_lab in DIR,
 process by process in alternation with this one (``PYTHONPATH=DIR``; its own empty personal
 cache), so that both are timed under the same load: the table gets its median and the ratio.
+Children run with ``python -P`` (the working folder not on the path), so that ``PYTHONPATH``
+decides which linkage_lab they import.
 
 Targets (issue 18): prepare at most 60 s and 1 GB peak; each first call at most 1 s warm; one
 kernel at most 450 MB; four kernels at most 2.5 times one.
@@ -135,7 +137,7 @@ def listing(folder):
 def run(kinds, cache=None, package=None):
     """One fresh process that runs ``kinds`` in turn (with the linkage_lab in ``package``, if
     given); its report (a dict)."""
-    done = subprocess.run([sys.executable, "-c", CHILD, job(kinds)], capture_output=True, text=True,
+    done = subprocess.run([sys.executable, "-P", "-c", CHILD, job(kinds)], capture_output=True, text=True,
                           env=environment(cache, package), check=False)
     if done.returncode:
         raise SystemExit(f"the child failed:\n{done.stderr}")
@@ -167,7 +169,7 @@ def four_kernels(cache, n=4):
     with tempfile.TemporaryDirectory(prefix="linkage-lab-barrier-") as folder:
         barrier = os.path.join(folder, "barrier")
         errors = [open(os.path.join(folder, f"stderr{k}"), "w+") for k in range(n)]
-        children = [subprocess.Popen([sys.executable, "-c", CHILD, job(KINDS, barrier)], stdout=subprocess.PIPE,
+        children = [subprocess.Popen([sys.executable, "-P", "-c", CHILD, job(KINDS, barrier)], stdout=subprocess.PIPE,
                                      stderr=error, text=True, env=environment(cache)) for error in errors]
         while sum(name.startswith("barrier.ready") for name in os.listdir(folder)) < n:
             for child, error in zip(children, errors):
