@@ -179,7 +179,7 @@ def synthesize(points, *, method="atlas", seed=0, n_starts=12, max_starts=96, n_
         points, method=method, seed=seed, n_starts=n_starts, max_starts=max_starts, n_fits=n_fits, tol=tol,
         widen_above=widen_above, fit_points=fit_points, atlas=atlas, network=network, mode=mode)
     precision = _precision_options(timing, crank_pivot, ground_angle, exact, max_size, bounds)
-    with stage_progress(progress) as bar, _one_blas_thread():
+    with stage_progress(progress) as bar:
         clock = time.perf_counter()
         if mode == "closed" and precision is None and _looks_open(points):
             warnings.warn('the gap from the last point back to the first is more than 5 times the median step and '
@@ -194,7 +194,7 @@ def synthesize(points, *, method="atlas", seed=0, n_starts=12, max_starts=96, n_
         timings["starts"] = time.perf_counter() - tick
         fit = target.kind in ("crossing", "open") or (
             target.kind == "simple" and ((method == "atlas") if fit_points is None else bool(fit_points)))
-        with warnings.catch_warnings(record=True) as caught:      # the search's warnings go in the result too
+        with warnings.catch_warnings(record=True) as caught, _one_blas_thread():   # its warnings go in the result too
             warnings.simplefilter("always", UserWarning)     # the others as the caller's filters say
             found = search(source, target, rounds, tol=source.tol if target.precision else tol,
                            widen_above=widen_above, fit_points=fit, timings=timings, bar=bar)
@@ -209,7 +209,9 @@ def _one_blas_thread():
     """BLAS on one thread for the search: its linear algebra is many small problems (9-column QR
     factorisations, products of a few hundred rows), where a second thread costs more in hand-offs
     than it gives (measured: the first synthesis of a closed curve 0.92 s against 1.09 s wall,
-    0.92 against 1.19 CPU s, on two cores); the caller's setting is restored after."""
+    0.92 against 1.19 CPU s, on two cores). Not for the atlas lookups before it (``rounds``), whose
+    products over up to 1.4 million rows do gain from more threads. The caller's setting is
+    restored after."""
     return threadpool_limits(limits=1, user_api="blas")
 
 
